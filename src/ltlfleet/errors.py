@@ -47,6 +47,19 @@ class InfeasibleTaskError(LtlfleetError):
     exit_status = 3
 
 
+class BudgetExceededError(LtlfleetError):
+    """Work would exceed a resource budget (:mod:`ltlfleet.limits`); the message says how to raise it.
+
+    Exit status 4, except for a malformed budget option or entry, which is bad input (2).
+    """
+
+    exit_status = 4
+
+    def __init__(self, message: str, *, exit_status: int = 4) -> None:
+        super().__init__(message)
+        self.exit_status = exit_status
+
+
 class SolverError(LtlfleetError):
     """A numerical solver failed in a way the caller must handle."""
 

@@ -25,6 +25,8 @@ COMMANDS: tuple[str, ...] = (
     "demo",
     "agent",
     "sim",
+    "ros_agent",
+    "ros_sim",
 )
 
 

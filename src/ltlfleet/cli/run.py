@@ -51,6 +51,9 @@ def register(subparsers: Any) -> None:
     from ltlfleet.cli.sim import add_distributed_arguments  # distributed runtime (H8)
 
     add_distributed_arguments(p)
+    p.add_argument("--ros", action="store_true",
+                   help="over ROS 2: the simulator node here, one ros-agent process per robot "
+                   "(docs/ros2.md; needs the ros extra)")
     p.set_defaults(func=_handler)
 
 
@@ -137,6 +140,10 @@ def _handler(args: argparse.Namespace) -> int:
         from ltlfleet.cli.sim import run_distributed_command
 
         return run_distributed_command(args, scenario, out, console)
+    if args.ros:  # the simulator node here, one ros-agent process per robot (I15)
+        from ltlfleet.cli.ros_sim import run_ros_command
+
+        return run_ros_command(args, scenario, out, console)
     try:
         _, report, png = execute(
             scenario, out, duration_s=args.duration, seed=args.seed, strategy=args.strategy,

@@ -119,6 +119,9 @@ EventKind = Literal[
     "agent_lost",
     "agent_rejoined",
     "veto",
+    "task_changed",
+    "task_rejected",
+    "input_stale",
 ]
 
 

@@ -1,0 +1,293 @@
+"""``ltlfleet ros-sim``: the scenario's world as a ROS 2 node.
+
+Tick k at sim time t_k = k dt:
+
+1. distances, contacts and metrics, as in the in-process runner;
+2. publishes ``/clock`` (t_k), ``/people`` (``geometry_msgs/PoseArray``), every robot's
+   ``/<robot>/odom`` (``nav_msgs/Odometry`` stamped t_k, twist in the body frame) and,
+   for a robot the scenario's human drives, the scripted human input as
+   ``sensor_msgs/Joy`` on ``/<robot>/joy`` (the path a real joystick takes);
+3. lockstep (the default): waits, at most ``tick_timeout_s`` of wall clock, until every
+   robot's agent has answered tick k -- a ``cmd_vel`` received since the odometry went
+   out and a ``status`` whose ``time_s`` is t_k. A robot that has not answered keeps its
+   last command (as a real base does) and the tick counts as missing for it. With
+   ``real_time`` it paces ticks at wall time instead and never waits;
+4. steps the world under the newest ``cmd_vel`` of every robot (saturated).
+
+The result is the in-process runner's :class:`~ltlfleet.runtime.runner.RunResult`, so
+the same report.json and figure are made from it, plus the transport figures (agent
+latency odometry-in to cmd_vel-out, round trips, CPU) of
+:class:`~ltlfleet.runtime.sim_server.TransportStats`.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ltlfleet.adapters.ros2.convert import set_pose, time_msg, twist_command
+from ltlfleet.adapters.ros2.names import CLOCK_TOPIC, PEOPLE_TOPIC, QOS, JoyMapping, agent_topics
+from ltlfleet.adapters.ros2.seam import qos, ros
+from ltlfleet.dynamics import Command, saturate
+from ltlfleet.errors import LtlfleetError
+from ltlfleet.geometry import Point
+from ltlfleet.runtime.agent import TimedEvent
+from ltlfleet.runtime.agent_process import prepare_agent
+from ltlfleet.runtime.metrics import MetricsAccumulator
+from ltlfleet.runtime.runner import RunResult, Trace
+from ltlfleet.runtime.sim_server import RobotTransport, TransportStats, world_model
+from ltlfleet.runtime.strategies import HumanInputSource, HumanView
+from ltlfleet.sim.collisions import obstacle_field, step_geometry
+from ltlfleet.sim.world import WorldState, initial_world, step_world
+from ltlfleet.world.scenario import Scenario
+
+__all__ = ["RosSim", "SimSettings"]
+
+
+@dataclass(frozen=True, slots=True)
+class SimSettings:
+    """How the simulator keeps time."""
+
+    duration_s: float
+    real_time: bool = False
+    tick_timeout_s: float = 5.0
+    startup_timeout_s: float = 60.0
+    joy: JoyMapping = JoyMapping()
+
+
+@dataclass(slots=True)
+class _Inbox:
+    """What one robot's agent sent: newest command, answers of this tick, status."""
+
+    command: Command = field(default_factory=Command)
+    commands_since: int = 0
+    answered_s: float | None = None
+    cycles: int = 0
+    replans: int = 0
+    events: list[TimedEvent] = field(default_factory=list)
+    status: dict[str, Any] = field(default_factory=dict)
+
+
+class RosSim:
+    """The simulator node (see the module docstring)."""
+
+    def __init__(
+        self, node: Any, sc: Scenario, settings: SimSettings, scenario_dir: Path,
+        *, strategy: str | None = None,
+    ) -> None:  # fmt: skip
+        self.api, self.node, self.sc, self.s = ros(), node, sc, settings
+        self.side = world_model(sc, strategy=strategy)
+        names = self.side.model.robot_names
+        self.names = names
+        self.inbox = {n: _Inbox() for n in names}
+        self.stats = TransportStats({n: RobotTransport() for n in names})
+        self.humans: dict[int, HumanInputSource] = {}
+        for i in sorted(self.side.human_robots):
+            parts = prepare_agent(sc, names[i], scenario_dir=scenario_dir)
+            if parts.human is not None:
+                self.humans[i] = parts.human
+        self._make_io()
+
+    def _make_io(self) -> None:
+        api, node = self.api, self.node
+        self.clock_pub = node.create_publisher(api.Clock, CLOCK_TOPIC, qos(QOS["clock"]))
+        self.people_pub = node.create_publisher(api.PoseArray, PEOPLE_TOPIC, qos(QOS["people"]))
+        self.odom_pub, self.joy_pub, self.cmd_sub = [], {}, []
+        for i, n in enumerate(self.names):
+            t = agent_topics(n)
+            self.odom_pub.append(node.create_publisher(api.Odometry, t.odom, qos(QOS["odom"])))
+            if i in self.side.human_robots:
+                self.joy_pub[i] = node.create_publisher(api.Joy, t.joy, qos(QOS["joy"]))
+            self.cmd_sub.append(node.create_subscription(
+                api.Twist, t.cmd_vel, lambda m, n=n: self._on_cmd(n, m), qos(QOS["cmd_vel"])))
+            node.create_subscription(api.String, t.status, lambda m, n=n: self._on_status(n, m),
+                                     qos(QOS["status"]))  # fmt: skip
+        self.executor = api.Executor(context=node.context)
+        self.executor.add_node(node)
+
+    def _on_cmd(self, robot: str, msg: Any) -> None:
+        box = self.inbox[robot]
+        box.command = twist_command(msg)
+        box.commands_since += 1
+
+    def _on_status(self, robot: str, msg: Any) -> None:
+        try:
+            st = json.loads(msg.data)
+            box = self.inbox[robot]
+            box.status = st
+            box.cycles, box.replans = int(st["cycles"]), int(st["replans"])
+            box.events += [TimedEvent(float(e["time_s"]), robot, e["kind"], str(e["detail"]))
+                           for e in st["events"]]  # fmt: skip
+            if st["mode"] in ("auto", "human"):
+                box.answered_s = float(st["time_s"])
+                rt = self.stats.robots[robot]
+                if st.get("latency_s") is not None:
+                    rt.latency_s.append(float(st["latency_s"]))
+                if rt.cpu_first_s is None:
+                    rt.cpu_first_s = float(st["cpu_s"])
+                rt.cpu_s = max(rt.cpu_s, float(st["cpu_s"]))
+        except (ValueError, KeyError, TypeError):
+            self.stats.malformed += 1
+
+    def wait_for_agents(self, check: Callable[[], None] | None = None) -> None:
+        """Block until every agent publishes cmd_vel and hears every odometry topic;
+        ``check`` is called while waiting (it raises to give up, e.g. an agent died)."""
+        deadline = time.monotonic() + self.s.startup_timeout_s
+        n = len(self.names)
+        while True:
+            ready = [s.get_publisher_count() >= 1 and p.get_subscription_count() >= n
+                     for s, p in zip(self.cmd_sub, self.odom_pub, strict=True)]  # fmt: skip
+            if all(ready):
+                break
+            if time.monotonic() > deadline:
+                missing = ", ".join(nm for nm, ok in zip(self.names, ready, strict=True) if not ok)
+                raise LtlfleetError(f"agents not up after {self.s.startup_timeout_s:g} s: "
+                                    f"{missing}")  # fmt: skip
+            if check is not None:
+                check()
+            self.executor.spin_once(timeout_sec=0.05)
+        settle = time.monotonic() + 1.0  # let the agents discover each other, too
+        while time.monotonic() < settle:
+            self.executor.spin_once(timeout_sec=0.05)
+
+    # ---- one tick -------------------------------------------------------------------
+    def _publish(self, t: float, world: WorldState, pxy: Any, rxy: Any) -> None:
+        api, stamp = self.api, time_msg(self.api, t)
+        self.clock_pub.publish(api.Clock(clock=stamp))
+        people = api.PoseArray()
+        people.header.stamp, people.header.frame_id = stamp, "map"
+        for x, y in pxy:
+            people.poses.append(set_pose(api.Pose(), Point(float(x), float(y))))
+        self.people_pub.publish(people)
+        for i, rs in enumerate(world.robots):
+            od = api.Odometry()
+            od.header.stamp, od.header.frame_id = stamp, "map"
+            od.child_frame_id = f"{self.names[i]}/base_link"
+            set_pose(od.pose.pose, rs.pose)
+            od.twist.twist.linear.x, od.twist.twist.angular.z = (
+                rs.command.v_mps, rs.command.w_radps)
+            self.odom_pub[i].publish(od)
+        for i, pub in self.joy_pub.items():
+            self._publish_joy(i, pub, t, world, pxy, rxy, stamp)
+
+    def _publish_joy(self, i: int, pub: Any, t: float, world: WorldState, pxy: Any, rxy: Any,
+                     stamp: Any) -> None:  # fmt: skip
+        src = self.humans.get(i)
+        rs, rm = world.robots[i], self.side.model.robots[i]
+        cmd = None
+        if src is not None:
+            view = HumanView(
+                t, rs.pose, tuple(Point(float(x), float(y)) for x, y in pxy),
+                tuple(Point(float(x), float(y)) for j, (x, y) in enumerate(rxy) if j != i),
+                rm.task.trap_regions(rs.buchi),
+            )  # fmt: skip
+            cmd = src.poll(view)
+        axes, buttons = self.s.joy.joy(cmd, rm.bounds)
+        msg = self.api.Joy(axes=axes, buttons=buttons)
+        msg.header.stamp = stamp
+        pub.publish(msg)
+
+    def _await(self, t: float, sent_at: float) -> None:
+        """Lockstep: wait until every agent answered tick t (or the timeout)."""
+        deadline = sent_at + self.s.tick_timeout_s
+        while True:
+            if all(b.commands_since > 0 and b.answered_s is not None
+                   and abs(b.answered_s - t) < 1e-6 for b in self.inbox.values()):  # fmt: skip
+                self.executor.spin_once(timeout_sec=0.0)
+                return
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return
+            self.executor.spin_once(timeout_sec=min(left, 0.01))
+
+    def _commands(self, t: float, sent_at: float) -> list[Command]:
+        out = []
+        now = time.monotonic()
+        for i, n in enumerate(self.names):
+            box, rt = self.inbox[n], self.stats.robots[n]
+            if box.answered_s is not None and abs(box.answered_s - t) < 1e-6:
+                rt.on_time += 1
+                rt.round_trip_s.append(now - sent_at)
+            else:
+                rt.missing += 1
+            rt.views_sent += 1
+            box.commands_since = 0
+            out.append(saturate(box.command, self.side.model.robots[i].bounds))
+        return out
+
+    def run(self) -> RunResult:
+        """Run the clock for the whole duration; the run's result (transport: ``stats``)."""
+        model = self.side.model
+        n, p = len(model.robots), len(model.people)
+        seed = self.sc.seed
+        rng = np.random.default_rng(seed)
+        person_rngs = [np.random.default_rng(s if s is not None else [seed, k])
+                       for k, s in enumerate(self.side.person_seeds)]  # fmt: skip
+        world = initial_world(model, rng)
+        steps = max(0, round(self.s.duration_s / model.dt_s))
+        obstacles = obstacle_field(model.workspace)
+        metrics = MetricsAccumulator(model, world)
+        times = np.arange(steps + 1, dtype=np.float64) * model.dt_s
+        robots_tr = np.zeros((steps + 1, n, 5))
+        human_tr = np.zeros((steps + 1, n), dtype=bool)
+        people_tr = np.zeros((steps + 1, p, 2))
+        events: list[TimedEvent] = []
+        t_wall0 = time.monotonic()
+        for k in range(steps + 1):
+            t = float(times[k])
+            rxy, pxy = world.robot_xy(), world.person_xy()
+            geo = step_geometry(rxy, model.robot_radii, pxy, model.person_radii, obstacles)
+            events += metrics.observe(t, geo)
+            robots_tr[k, :, 0:2] = rxy
+            robots_tr[k, :, 2] = [r.pose.theta_rad for r in world.robots]
+            if p:
+                people_tr[k] = pxy
+            if k == steps:
+                break
+            sent_at = time.monotonic()
+            self._publish(t, world, pxy, rxy)
+            if self.s.real_time:
+                self._pace(t_wall0 + (k + 1) * model.dt_s)
+            else:
+                self._await(t, sent_at)
+            commands = self._commands(t, sent_at)
+            for i, (nm, cmd) in enumerate(zip(self.names, commands, strict=True)):
+                robots_tr[k, i, 3], robots_tr[k, i, 4] = cmd.v_mps, cmd.w_radps
+                human_tr[k, i] = self.inbox[nm].status.get("mode") == "human"
+            world, outcome = step_world(world, commands, model, rng, person_rngs)
+            events += metrics.after_step(world, outcome)
+        return self._result(world, metrics, events, (times, robots_tr, human_tr, people_tr),
+                            steps, t_wall0)  # fmt: skip
+
+    def _pace(self, until: float) -> None:
+        while True:
+            left = until - time.monotonic()
+            if left <= 0:
+                return
+            self.executor.spin_once(timeout_sec=min(left, 0.01))
+
+    def _result(self, world: WorldState, metrics: MetricsAccumulator, events: list[TimedEvent],
+                arrays: tuple[Any, ...], steps: int, t_wall0: float) -> RunResult:  # fmt: skip
+        self.executor.spin_once(timeout_sec=0.05)  # the last statuses
+        model = self.side.model
+        for box in self.inbox.values():
+            events += box.events
+        events.sort(key=lambda e: e.time_s)
+        boxes = [self.inbox[nm] for nm in self.names]
+        stats = metrics.finish([b.cycles for b in boxes], [b.replans for b in boxes], events)
+        for a in arrays:
+            a.setflags(write=False)
+        self.stats.ticks = steps
+        self.stats.wall_s = time.monotonic() - t_wall0
+        return RunResult(
+            model=model, plans=self.side.plans, final_plans=self.side.plans, stats=stats,
+            events=tuple(events), collisions=metrics.collisions, trace=Trace(*arrays),
+            duration_s=steps * model.dt_s, seed=self.sc.seed,
+            strategies=self.side.strategy_names, final_world=world,
+        )  # fmt: skip

@@ -10,6 +10,7 @@ SIGTERM, and sends a zero velocity when it stops. Needs the ``ros`` extra.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path
 from typing import Any
@@ -59,8 +60,6 @@ def _handler(args: argparse.Namespace) -> int:
     parts = prepare_agent(sc, robot, strategy=args.strategy,
                           scenario_dir=args.scenario.resolve().parent, seed=seed)  # fmt: skip
     print(f"ros-agent {robot}: {parts.label}, ready", file=sys.stderr)
-    try:
+    with contextlib.suppress(KeyboardInterrupt):  # Ctrl-C is how one stops a node
         serve_agent(sc, parts, ros_args=args.ros_args, sim_time=args.sim_time)
-    except KeyboardInterrupt:
-        pass
     return 0

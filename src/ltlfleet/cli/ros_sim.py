@@ -47,7 +47,7 @@ def add_ros_sim_arguments(p: argparse.ArgumentParser, *, with_real_time: bool = 
         p.add_argument("--real-time", action="store_true", help="pace the clock at wall time")
     p.add_argument("--tick-timeout", type=float, default=None, metavar="S",
                    help="lockstep: longest wall-clock wait for the agents of one tick (5)")
-    p.add_argument("--wait-agents", type=float, default=60.0, metavar="S",
+    p.add_argument("--wait-agents", type=float, default=120.0, metavar="S",
                    help="how long to wait for every agent at the start")
 
 
@@ -56,7 +56,7 @@ def sim_settings(args: argparse.Namespace, sc: Scenario) -> Any:
 
     duration = sc.duration_s if args.duration is None else args.duration
     timeout = 5.0 if args.tick_timeout is None else args.tick_timeout
-    return SimSettings(duration, bool(args.real_time), timeout, getattr(args, "wait_agents", 60.0))
+    return SimSettings(duration, bool(args.real_time), timeout, getattr(args, "wait_agents", 120.0))
 
 
 def _summary(report: dict[str, Any], out: Path, png: Path) -> None:
@@ -94,9 +94,9 @@ def run_ros_command(
     """The body of ``ltlfleet run --ros``: sim here, agents as processes; write, summarise."""
     from ltlfleet.adapters.ros2.launch import run_ros
     from ltlfleet.adapters.ros2.seam import ros
+    from ltlfleet.cli._console import table_console
     from ltlfleet.cli.run import summary_table
     from ltlfleet.cli.sim import write_outputs
-    from ltlfleet.cli._console import table_console
 
     ros()
     if console is not None:

@@ -54,11 +54,11 @@ class AgentSettings:
 
     topics: dict[str, str]
     input_kind: str = "odom"
-    frame: Frame = Frame()
+    frame: Frame = field(default_factory=Frame)
     workspace_frame: str = "map"
     stale_after_s: float = 0.3
     watchdog_period_s: float = 0.05
-    joy: JoyMapping = JoyMapping()
+    joy: JoyMapping = field(default_factory=JoyMapping)
     other_odom: str = "/{robot}/odom"
     person_radius_m: float = 0.25
 

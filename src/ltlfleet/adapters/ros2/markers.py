@@ -29,6 +29,7 @@ def plan_points(plan: Plan, centres: tuple[Point, ...]) -> tuple[Point, ...]:
 
 
 def _outline(shape: Shape) -> tuple[Point, ...]:
+    pts: tuple[Point, ...]
     if isinstance(shape, Box):
         pts = (
             Point(shape.xmin_m, shape.ymin_m), Point(shape.xmax_m, shape.ymin_m),

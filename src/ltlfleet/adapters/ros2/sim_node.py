@@ -57,8 +57,8 @@ class SimSettings:
     duration_s: float
     real_time: bool = False
     tick_timeout_s: float = 5.0
-    startup_timeout_s: float = 60.0
-    joy: JoyMapping = JoyMapping()
+    startup_timeout_s: float = 120.0
+    joy: JoyMapping = field(default_factory=JoyMapping)
 
 
 @dataclass(slots=True)

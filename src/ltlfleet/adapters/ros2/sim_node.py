@@ -87,6 +87,7 @@ class RosSim:
         self.names = names
         self.inbox = {n: _Inbox() for n in names}
         self.stats = TransportStats({n: RobotTransport() for n in names})
+        self._tick_s: float | None = None
         self.humans: dict[int, HumanInputSource] = {}
         for i in sorted(self.side.human_robots):
             parts = prepare_agent(sc, names[i], scenario_dir=scenario_dir)
@@ -113,8 +114,15 @@ class RosSim:
 
     def _on_cmd(self, robot: str, msg: Any) -> None:
         box = self.inbox[robot]
+        if not self.s.real_time and box.commands_since and self._answered(box):
+            return  # lockstep: this tick is answered; a later stop (stale inputs) is not it
         box.command = twist_command(msg)
         box.commands_since += 1
+
+    def _answered(self, box: _Inbox) -> bool:
+        """Whether ``box``'s agent answered the current tick (status stamped with it)."""
+        a, t = box.answered_s, self._tick_s
+        return a is not None and t is not None and abs(a - t) < 1e-6
 
     def _on_status(self, robot: str, msg: Any) -> None:
         try:
@@ -197,8 +205,7 @@ class RosSim:
         """Lockstep: wait until every agent answered tick t (or the timeout)."""
         deadline = sent_at + self.s.tick_timeout_s
         while True:
-            if all(b.commands_since > 0 and b.answered_s is not None
-                   and abs(b.answered_s - t) < 1e-6 for b in self.inbox.values()):  # fmt: skip
+            if all(b.commands_since > 0 and self._answered(b) for b in self.inbox.values()):
                 self.executor.spin_once(timeout_sec=0.0)
                 return
             left = deadline - time.monotonic()
@@ -211,7 +218,7 @@ class RosSim:
         now = time.monotonic()
         for i, n in enumerate(self.names):
             box, rt = self.inbox[n], self.stats.robots[n]
-            if box.answered_s is not None and abs(box.answered_s - t) < 1e-6:
+            if self._answered(box):
                 rt.on_time += 1
                 rt.round_trip_s.append(now - sent_at)
             else:
@@ -251,6 +258,7 @@ class RosSim:
             if k == steps:
                 break
             sent_at = time.monotonic()
+            self._tick_s = t
             self._publish(t, world, pxy, rxy)
             if self.s.real_time:
                 self._pace(t_wall0 + (k + 1) * model.dt_s)

@@ -1,0 +1,105 @@
+"""Whole runs over ROS 2 on loopback: the paper's experiments, and a simulator that dies.
+
+exp1 and exp3 run as ``ltlfleet run --ros`` does (the simulator node, one ``ros-agent``
+process per robot) and must give the in-process verdicts: every task satisfied with at
+least one suffix cycle per robot, no collision (asserted on the in-process runs in
+tests/runtime). Killing the simulator must make every agent send zero velocity within
+0.5 s, judged on the steady clock.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+from support.ros import Probe, probe, ros_env, start_agent  # noqa: F401
+
+from ltlfleet.adapters.ros2.launch import run_ros
+from ltlfleet.adapters.ros2.sim_node import SimSettings
+from ltlfleet.cli.main import main
+from ltlfleet.io.report import build_report
+from ltlfleet.io.scenario import load_scenario
+from ltlfleet.runtime.procs import ltlfleet_argv
+
+ROOT = Path(__file__).resolve().parents[3]
+EXP1 = ROOT / "examples" / "paper" / "exp1_local_comm.yaml"
+EXP3 = ROOT / "examples" / "paper" / "exp3_human_in_the_loop.yaml"
+
+
+def _verdicts_hold(report: dict[str, object]) -> None:
+    totals = report["totals"]
+    assert isinstance(totals, dict) and totals["collisions"] == 0 and totals["all_satisfied"]
+    robots = report["robots"]
+    assert isinstance(robots, list)
+    assert all(r["satisfied"] and r["suffix_cycles"] >= 1 for r in robots)
+
+
+@pytest.mark.slow
+def test_exp1_run_ros_command(ros_env: int, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                              capsys: pytest.CaptureFixture[str]) -> None:  # fmt: skip
+    monkeypatch.delenv("ROS_AUTOMATIC_DISCOVERY_RANGE")
+    status = main(["run", str(EXP1), "--ros", "--quiet", "--out", str(tmp_path)])
+    assert status == 0
+    assert os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"  # set when unset
+    assert "all satisfied: yes" in capsys.readouterr().out
+    report = json.loads((tmp_path / "report.json").read_text())
+    _verdicts_hold(report)
+    tr = report["transport"]
+    assert tr["robots"]["rosie0"]["commands_on_time"] > 0.9 * tr["ticks"]
+    assert (tmp_path / "trajectories.png").stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_exp3_over_ros_with_joy_takeover(ros_env: int, tmp_path: Path) -> None:
+    sc = load_scenario(EXP3)
+    run = run_ros(sc, EXP3, SimSettings(sc.duration_s), log_dir=tmp_path / "logs")
+    report = build_report(run.result, sc)
+    _verdicts_hold(report)
+    kinds = {(e.robot, e.kind) for e in run.result.events}
+    assert ("rosie1", "takeover") in kinds and ("rosie1", "handback") in kinds  # via Joy
+    driven = run.result.trace.human_driven[:, 1]
+    assert driven.any() and not run.result.trace.human_driven[:, [0, 2]].any()
+    assert set(run.agent_exit_codes) == {"rosie0", "rosie1", "rosie2"}
+    assert all(code is not None for code in run.agent_exit_codes.values())  # all stopped
+
+
+def test_killing_the_sim_stops_every_agent(probe: Probe, tmp_path: Path) -> None:
+    sc = load_scenario(EXP1)
+    api = probe.spinner.api
+    names = [r.name for r in sc.robots]
+    for n in names:
+        probe.listen(f"/{n}/cmd_vel", api.Twist)
+        probe.listen(f"/{n}/odom", api.Odometry)
+    agents = [start_agent(sc, n, EXP1.parent) for n in names]
+    sim = subprocess.Popen(
+        ltlfleet_argv("ros-sim", str(EXP1), "--duration", "100", "--quiet", "--out",
+                      str(tmp_path)), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL)  # fmt: skip
+    try:
+        def moving() -> bool:
+            return all(sum(m.linear.x > 0 for _, m in probe.heard[f"/{n}/cmd_vel"]) >= 20
+                       for n in names)  # fmt: skip
+
+        probe.wait_for(moving, 150.0, "both robots moving")
+        os.kill(sim.pid, signal.SIGKILL)
+        sim.wait(timeout=10)
+        time.sleep(1.5)
+    finally:
+        if sim.poll() is None:
+            sim.kill()
+        for a in agents:
+            a.spinner.close()
+    for n in names:
+        last_odom = probe.heard[f"/{n}/odom"][-1][0]
+        cmds = probe.heard[f"/{n}/cmd_vel"]
+        after = [(t, m) for t, m in cmds if t > last_odom]
+        assert after, f"{n}: nothing after the simulator died"
+        t_zero, last = after[-1]
+        assert last.linear.x == 0.0 and last.angular.z == 0.0, n
+        first_zero = min(t for t, m in after if m.linear.x == 0.0 and m.angular.z == 0.0)
+        assert first_zero - last_odom <= 0.5, f"{n}: zero after {first_zero - last_odom:.3f} s"

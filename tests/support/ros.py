@@ -91,8 +91,8 @@ class Probe:
     pubs: dict[str, Any] = field(default_factory=dict)
 
     def listen(self, topic: str, msg_type: Any) -> None:
-        from ltlfleet.adapters.ros2.seam import qos
         from ltlfleet.adapters.ros2.names import QosSpec
+        from ltlfleet.adapters.ros2.seam import qos
 
         self.heard[topic] = []
         box = self.heard[topic]
@@ -100,8 +100,8 @@ class Probe:
                                       qos(QosSpec(100)))  # fmt: skip
 
     def publisher(self, topic: str, msg_type: Any) -> Any:
-        from ltlfleet.adapters.ros2.seam import qos
         from ltlfleet.adapters.ros2.names import QosSpec
+        from ltlfleet.adapters.ros2.seam import qos
 
         pub = self.node.create_publisher(msg_type, topic, qos(QosSpec(10)))
         self.pubs[topic] = pub

@@ -8,17 +8,16 @@ The test node plays the robot's driver (odometry in, cmd_vel out) and the operat
 from __future__ import annotations
 
 import json
-import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
-from support.ros import AgentThread, Probe, probe, ros_env, start_agent  # noqa: F401
 
 from ltlfleet.adapters.ros2.convert import set_pose, time_msg
 from ltlfleet.geometry import Pose
 from ltlfleet.io.scenario import load_scenario
+from support.ros import AgentThread, Probe, start_agent
 
 ROOT = Path(__file__).resolve().parents[3]
 EXP1 = ROOT / "examples" / "paper" / "exp1_local_comm.yaml"

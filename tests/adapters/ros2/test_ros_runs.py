@@ -17,7 +17,6 @@ import time
 from pathlib import Path
 
 import pytest
-from support.ros import Probe, probe, ros_env, start_agent  # noqa: F401
 
 from ltlfleet.adapters.ros2.launch import run_ros
 from ltlfleet.adapters.ros2.sim_node import SimSettings
@@ -25,6 +24,7 @@ from ltlfleet.cli.main import main
 from ltlfleet.io.report import build_report
 from ltlfleet.io.scenario import load_scenario
 from ltlfleet.runtime.procs import ltlfleet_argv
+from support.ros import Probe, start_agent
 
 ROOT = Path(__file__).resolve().parents[3]
 EXP1 = ROOT / "examples" / "paper" / "exp1_local_comm.yaml"
@@ -99,7 +99,7 @@ def test_killing_the_sim_stops_every_agent(probe: Probe, tmp_path: Path) -> None
         cmds = probe.heard[f"/{n}/cmd_vel"]
         after = [(t, m) for t, m in cmds if t > last_odom]
         assert after, f"{n}: nothing after the simulator died"
-        t_zero, last = after[-1]
+        last = after[-1][1]
         assert last.linear.x == 0.0 and last.angular.z == 0.0, n
         first_zero = min(t for t, m in after if m.linear.x == 0.0 and m.angular.z == 0.0)
         assert first_zero - last_odom <= 0.5, f"{n}: zero after {first_zero - last_odom:.3f} s"

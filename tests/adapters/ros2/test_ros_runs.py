@@ -12,19 +12,18 @@ from __future__ import annotations
 import json
 import os
 import signal
-import subprocess
 import time
 from pathlib import Path
 
 import pytest
 
-from ltlfleet.adapters.ros2.launch import run_ros
+from ltlfleet.adapters.ros2.launch import agent_argv, run_ros
 from ltlfleet.adapters.ros2.sim_node import SimSettings
 from ltlfleet.cli.main import main
 from ltlfleet.io.report import build_report
 from ltlfleet.io.scenario import load_scenario
-from ltlfleet.runtime.procs import ltlfleet_argv
-from support.ros import Probe, start_agent
+from ltlfleet.runtime.procs import ProcessGroup, ltlfleet_argv
+from support.ros import Probe
 
 ROOT = Path(__file__).resolve().parents[3]
 EXP1 = ROOT / "examples" / "paper" / "exp1_local_comm.yaml"
@@ -69,37 +68,38 @@ def test_exp3_over_ros_with_joy_takeover(ros_env: int, tmp_path: Path) -> None:
 
 
 def test_killing_the_sim_stops_every_agent(probe: Probe, tmp_path: Path) -> None:
+    """SIGKILL the simulator: every agent sends zero within 0.5 s (steady clock), and
+    zero again when it is stopped itself (SIGTERM)."""
     sc = load_scenario(EXP1)
     api = probe.spinner.api
     names = [r.name for r in sc.robots]
     for n in names:
         probe.listen(f"/{n}/cmd_vel", api.Twist)
         probe.listen(f"/{n}/odom", api.Odometry)
-    agents = [start_agent(sc, n, EXP1.parent) for n in names]
-    sim = subprocess.Popen(
-        ltlfleet_argv("ros-sim", str(EXP1), "--duration", "100", "--quiet", "--out",
-                      str(tmp_path)), stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL)  # fmt: skip
-    try:
+    with ProcessGroup(tmp_path / "logs") as group:
+        for n in names:
+            group.start(n, agent_argv(EXP1, n, None))
+        group.start("sim", ltlfleet_argv("ros-sim", str(EXP1), "--duration", "100", "--quiet",
+                                         "--out", str(tmp_path)))  # fmt: skip
+
         def moving() -> bool:
             return all(sum(m.linear.x > 0 for _, m in probe.heard[f"/{n}/cmd_vel"]) >= 20
                        for n in names)  # fmt: skip
 
         probe.wait_for(moving, 150.0, "both robots moving")
-        os.kill(sim.pid, signal.SIGKILL)
-        sim.wait(timeout=10)
+        group.kill("sim", signal.SIGKILL)
         time.sleep(1.5)
-    finally:
-        if sim.poll() is None:
-            sim.kill()
-        for a in agents:
-            a.spinner.close()
-    for n in names:
-        last_odom = probe.heard[f"/{n}/odom"][-1][0]
-        cmds = probe.heard[f"/{n}/cmd_vel"]
-        after = [(t, m) for t, m in cmds if t > last_odom]
-        assert after, f"{n}: nothing after the simulator died"
-        last = after[-1][1]
-        assert last.linear.x == 0.0 and last.angular.z == 0.0, n
-        first_zero = min(t for t, m in after if m.linear.x == 0.0 and m.angular.z == 0.0)
-        assert first_zero - last_odom <= 0.5, f"{n}: zero after {first_zero - last_odom:.3f} s"
+        counts = {n: len(probe.heard[f"/{n}/cmd_vel"]) for n in names}
+        for n in names:
+            last_odom = probe.heard[f"/{n}/odom"][-1][0]
+            after = [(t, m) for t, m in probe.heard[f"/{n}/cmd_vel"] if t > last_odom]
+            assert after, f"{n}: nothing after the simulator died"
+            assert after[-1][1].linear.x == 0.0 and after[-1][1].angular.z == 0.0, n
+            first_zero = min(t for t, m in after if m.linear.x == 0.0 and m.angular.z == 0.0)
+            assert first_zero - last_odom <= 0.5, f"{n}: zero after {first_zero - last_odom:.3f} s"
+        for n in names:
+            assert group.kill(n, signal.SIGTERM, wait_s=20.0) == 128 + signal.SIGTERM
+        time.sleep(0.5)
+    for n in names:  # the shutdown zero
+        late = probe.heard[f"/{n}/cmd_vel"][counts[n]:]
+        assert late and all(m.linear.x == 0.0 and m.angular.z == 0.0 for _, m in late), n

@@ -54,16 +54,21 @@ def measure(n: int, duration_s: float, seed: int, lockstep: bool, workdir: Path)
     wall = tr["wall_s"]
     shares = [r["agent_cpu_in_run_s"] / wall for r in tr["robots"].values()]
     missing = sum(r["ticks_without_command"] for r in tr["robots"].values())
+
+    def ms(q: dict[str, float | None], key: str) -> float:
+        x = q[key]
+        return float("nan") if x is None else 1000 * x
+
     return {
         "robots": n,
         "ticks": tr["ticks"],
         "wall_s": wall,
         "ticks_per_wall_s": tr["ticks"] / wall,
         "startup_and_teardown_s": total_wall - wall,
-        "latency_median_ms": 1000 * tr["latency_s"]["median"],
-        "latency_p99_ms": 1000 * tr["latency_s"]["p99"],
-        "round_trip_median_ms": 1000 * tr["round_trip_s"]["median"],
-        "round_trip_p99_ms": 1000 * tr["round_trip_s"]["p99"],
+        "latency_median_ms": ms(tr["latency_s"], "median"),
+        "latency_p99_ms": ms(tr["latency_s"], "p99"),
+        "round_trip_median_ms": ms(tr["round_trip_s"], "median"),
+        "round_trip_p99_ms": ms(tr["round_trip_s"], "p99"),
         "agent_cpu_mean_pct": 100 * statistics.fmean(shares),
         "agent_cpu_max_pct": 100 * max(shares),
         "ticks_without_answer": missing,

@@ -88,6 +88,7 @@ class RosSim:
         self.inbox = {n: _Inbox() for n in names}
         self.stats = TransportStats({n: RobotTransport() for n in names})
         self._tick_s: float | None = None
+        self._sent_at = 0.0
         self.humans: dict[int, HumanInputSource] = {}
         for i in sorted(self.side.human_robots):
             parts = prepare_agent(sc, names[i], scenario_dir=scenario_dir)
@@ -135,6 +136,8 @@ class RosSim:
             if st["mode"] in ("auto", "human"):
                 box.answered_s = float(st["time_s"])
                 rt = self.stats.robots[robot]
+                if self._answered(box):
+                    rt.round_trip_s.append(time.monotonic() - self._sent_at)
                 if st.get("latency_s") is not None:
                     rt.latency_s.append(float(st["latency_s"]))
                 if rt.cpu_first_s is None:
@@ -213,14 +216,12 @@ class RosSim:
                 return
             self.executor.spin_once(timeout_sec=min(left, 0.01))
 
-    def _commands(self, t: float, sent_at: float) -> list[Command]:
+    def _commands(self) -> list[Command]:
         out = []
-        now = time.monotonic()
         for i, n in enumerate(self.names):
             box, rt = self.inbox[n], self.stats.robots[n]
             if self._answered(box):
                 rt.on_time += 1
-                rt.round_trip_s.append(now - sent_at)
             else:
                 rt.missing += 1
             rt.views_sent += 1
@@ -258,13 +259,13 @@ class RosSim:
             if k == steps:
                 break
             sent_at = time.monotonic()
-            self._tick_s = t
+            self._tick_s, self._sent_at = t, sent_at
             self._publish(t, world, pxy, rxy)
             if self.s.real_time:
                 self._pace(t_wall0 + (k + 1) * model.dt_s)
             else:
                 self._await(t, sent_at)
-            commands = self._commands(t, sent_at)
+            commands = self._commands()
             for i, (nm, cmd) in enumerate(zip(self.names, commands, strict=True)):
                 robots_tr[k, i, 3], robots_tr[k, i, 4] = cmd.v_mps, cmd.w_radps
                 human_tr[k, i] = self.inbox[nm].status.get("mode") == "human"

@@ -13,7 +13,8 @@ ROBOT_KEYS = {
     "name", "task", "strategy", "satisfied", "suffix_cycles", "accepting_visits", "plan_laps",
     "visits", "replans",
     "min_dist_robot_m", "min_dist_human_m", "min_dist_obstacle_m", "max_abs_v", "max_abs_w",
-    "trap_entries", "collisions", "event_counts", "initial_plan", "visit_word",
+    "trap_entries", "collisions", "collisions_by_kind", "collisions_at_fault",
+    "collisions_passive", "stalled_s", "event_counts", "initial_plan", "visit_word",
 }  # fmt: skip
 
 
@@ -46,8 +47,12 @@ def test_report_has_the_documented_keys_and_values(tmp_path: Path) -> None:
     assert r["satisfied"] is True and r["suffix_cycles"] >= 1
     # one accepting visit per completed cycle, plus the one that ends the prefix
     assert r["suffix_cycles"] == r["accepting_visits"] - 1 == r["plan_laps"]
-    assert set(rep["totals"]) == {"collisions", "replans_total", "trap_entries",
-                                  "all_satisfied", "event_counts"}  # fmt: skip
+    assert set(rep["totals"]) == {"collisions", "collisions_by_kind", "collisions_at_fault",
+                                  "collisions_at_fault_parties", "stalled_s_max",
+                                  "replans_total", "trap_entries", "all_satisfied",
+                                  "event_counts"}  # fmt: skip
+    assert rep["totals"]["collisions_by_kind"] == {"robot": 0, "person": 0, "obstacle": 0}
+    assert r["stalled_s"] < 20  # it drives its cycle: never long without progress
     path = write_report(rep, tmp_path / "deep" / "report.json")
     text = path.read_text()
     assert json.loads(text) == rep and text == report_json(rep) and text.endswith("}\n")

@@ -18,7 +18,7 @@ from ltlfleet.world.scenario import Scenario
 
 __all__ = ["SCHEMA", "build_report", "report_json", "write_report"]
 
-SCHEMA = "ltlfleet.report/1"
+SCHEMA = "ltlfleet.report/2"
 
 
 def _num(x: float) -> float | None:
@@ -53,6 +53,10 @@ def build_report(result: RunResult, scenario: Scenario) -> dict[str, Any]:
                 "max_abs_w": _num(stats.max_abs_w),
                 "trap_entries": stats.trap_entries,
                 "collisions": stats.collisions,
+                "collisions_by_kind": dict(stats.collisions_by_kind),
+                "collisions_at_fault": stats.collisions_at_fault,
+                "collisions_passive": stats.collisions_passive,
+                "stalled_s": _num(stats.stalled_s),
                 "event_counts": dict(stats.event_counts),
                 "initial_plan": {
                     "prefix": [names[r] for r in plan.prefix],
@@ -75,6 +79,10 @@ def build_report(result: RunResult, scenario: Scenario) -> dict[str, Any]:
         "people": [p.name for p in result.model.people],
         "totals": {
             "collisions": result.collisions,
+            "collisions_by_kind": dict(result.collision_totals.by_kind),
+            "collisions_at_fault": result.collision_totals.at_fault,
+            "collisions_at_fault_parties": result.collision_totals.at_fault_parties,
+            "stalled_s_max": _num(max((s.stalled_s for s in result.stats), default=0.0)),
             "replans_total": sum(s.replans for s in result.stats),
             "trap_entries": sum(s.trap_entries for s in result.stats),
             "all_satisfied": all(s.satisfied for s in result.stats),

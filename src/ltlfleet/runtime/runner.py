@@ -17,7 +17,7 @@ give the same :class:`RunResult` (and report) byte for byte.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 import numpy as np
@@ -28,7 +28,7 @@ from ltlfleet.geometry import Point
 from ltlfleet.planning import Plan
 from ltlfleet.runtime.agent import Agent, TimedEvent
 from ltlfleet.runtime.bus import Bus, InProcessBus
-from ltlfleet.runtime.metrics import MetricsAccumulator, RobotStats
+from ltlfleet.runtime.metrics import CollisionTotals, MetricsAccumulator, RobotStats
 from ltlfleet.runtime.strategies import AgentContext, HumanInputSource, HumanView, Strategy
 from ltlfleet.sim.collisions import obstacle_field, step_geometry
 from ltlfleet.sim.sensing import detections_for_all
@@ -69,6 +69,7 @@ class RunResult:
     seed: int
     strategies: tuple[str, ...]
     final_world: WorldState
+    collision_totals: CollisionTotals = field(default_factory=CollisionTotals)
 
 
 _A = TypeVar("_A", bound=npt.NDArray[Any])
@@ -126,7 +127,7 @@ def run(
         rxy = world.robot_xy()
         pxy = world.person_xy()
         geo = step_geometry(rxy, model.robot_radii, pxy, model.person_radii, obstacles)
-        events += metrics.observe(t, geo)
+        events += metrics.observe(t, geo, world)
         robots_tr[k, :, 0:2] = rxy
         robots_tr[k, :, 2] = [r.pose.theta_rad for r in world.robots]
         if p:
@@ -182,4 +183,5 @@ def run(
         seed=seed,
         strategies=tuple(strategy_names) or ("?",) * n,
         final_world=world,
+        collision_totals=metrics.totals(),
     )

@@ -259,7 +259,7 @@ class SimServer:
             t = float(times[k])
             rxy, pxy = world.robot_xy(), world.person_xy()
             geo = step_geometry(rxy, model.robot_radii, pxy, model.person_radii, obstacles)
-            events += metrics.observe(t, geo)
+            events += metrics.observe(t, geo, world)
             robots_tr[k, :, 0:2] = rxy
             robots_tr[k, :, 2] = [r.pose.theta_rad for r in world.robots]
             if p:
@@ -345,7 +345,7 @@ class SimServer:
             model=model, plans=plans, final_plans=plans, stats=stats, events=tuple(events),
             collisions=metrics.collisions, trace=Trace(times, robots_tr, human_tr, people_tr),
             duration_s=steps * model.dt_s, seed=self.seed, strategies=self.side.strategy_names,
-            final_world=world,
+            final_world=world, collision_totals=metrics.totals(),
         )  # fmt: skip
 
     def _collect(self, k: int, alive: set[str], sent_at: float) -> dict[str, CommandMsg]:

@@ -23,7 +23,18 @@ from ltlfleet.geometry import Box, Point, Shape, distance_point_shape
 from ltlfleet.sim.sensing import pairwise_distances
 from ltlfleet.world import Workspace
 
-__all__ = ["ObstacleField", "StepGeometry", "obstacle_field", "step_geometry"]
+__all__ = [
+    "CLOSING_EPS_MPS",
+    "ObstacleField",
+    "StepGeometry",
+    "closing_speeds",
+    "obstacle_closing_speeds",
+    "obstacle_field",
+    "step_geometry",
+]
+
+CLOSING_EPS_MPS = 1e-3  # a robot closes on something when its closing speed exceeds this
+_PROBE_S = 1e-3  # time step of the finite difference along a robot's own velocity
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -69,6 +80,44 @@ class ObstacleField:
             | (xy[:, 1] + radii > b.ymax_m)
         )
         return out
+
+    def inside_margin(self, xy: FloatArray) -> FloatArray:
+        """Distance from each point to the workspace bounds, negative outside them."""
+        b = self.bounds
+        x, y = xy[:, 0], xy[:, 1]
+        out: FloatArray = np.minimum(
+            np.minimum(x - b.xmin_m, b.xmax_m - x), np.minimum(y - b.ymin_m, b.ymax_m - y)
+        )
+        return out
+
+
+def closing_speeds(xy: FloatArray, vel: FloatArray, other_xy: FloatArray) -> FloatArray:
+    """(N, M): how fast robot i's *own* velocity closes on point j (m/s, negative: away).
+
+    The component of ``vel[i]`` along the unit vector from ``xy[i]`` to ``other_xy[j]``;
+    0 where the two coincide. The other body's motion plays no part: this is what decides
+    whether robot i is at fault in a contact (docs/report.md).
+    """
+    d = other_xy[None, :, :] - xy[:, None, :]
+    norm = np.hypot(d[..., 0], d[..., 1])
+    dot = (d * vel[:, None, :]).sum(axis=2)
+    out: FloatArray = np.divide(dot, norm, out=np.zeros_like(dot), where=norm > 0)
+    return out
+
+
+def obstacle_closing_speeds(
+    field: ObstacleField, xy: FloatArray, vel: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """How fast each robot's own velocity closes on static obstacles and on the bounds.
+
+    Rates of decrease (m/s) of the distance to the nearest obstacle and of the margin
+    inside the workspace bounds along ``vel``, by a short finite difference.
+    """
+    ahead = xy + vel * _PROBE_S
+    to_obstacle = (field.distances(xy) - field.distances(ahead)) / _PROBE_S
+    to_obstacle = np.nan_to_num(to_obstacle, nan=0.0, posinf=0.0, neginf=0.0)
+    to_bounds = (field.inside_margin(xy) - field.inside_margin(ahead)) / _PROBE_S
+    return to_obstacle, to_bounds
 
 
 def obstacle_field(workspace: Workspace) -> ObstacleField:

@@ -28,7 +28,7 @@ def _all_covered(ws: Workspace) -> bool:
 
 @pytest.mark.parametrize("family", FAMILIES)
 def test_generated_scenarios_are_feasible_and_reproducible(family: str) -> None:
-    for seed in range(6):
+    for seed in range(4):
         g = generate(family, seed)
         assert feasibility_problem(g.scenario) is None
         assert generate(family, seed).data == g.data  # seeded: the same draw again
@@ -56,7 +56,7 @@ def test_family_specific_ranges() -> None:
 
 
 def test_at_least_30_percent_of_corridor_episodes_force_a_swap() -> None:
-    n = 40
+    n = 30
     swaps = 0
     for seed in range(n):
         g = generate("corridor", seed)

@@ -20,6 +20,7 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     ("err", "errors"),
     ("robots", "robots"),
     ("cyc%", "cycle_pct"),
+    ("cyc%|base", "cycle_pct_vs_baseline"),
     ("sat%", "satisfied_pct"),
     ("traps", "trap_entries"),
     ("hits", "collisions"),
@@ -69,6 +70,8 @@ def _finish(row: dict[str, Any]) -> dict[str, Any]:
     n = row["robots"]
     row["cycle_pct"] = round(100.0 * row.pop("_cycle") / n, 1) if n else None
     row["satisfied_pct"] = round(100.0 * row.pop("_sat") / n, 1) if n else None
+    bn, bk = row.pop("_bn"), row.pop("_bk")
+    row["cycle_pct_vs_baseline"] = round(100.0 * bk / bn, 1) if bn else None
     row["replans_per_robot"] = round(row.pop("_replans") / n, 2) if n else None
     person, hours = row.get("person"), row["robot_hours"]
     row["person_per_robot_h"] = round(person / hours, 2) if person is not None and hours else None
@@ -76,17 +79,48 @@ def _finish(row: dict[str, Any]) -> dict[str, Any]:
     return row
 
 
-def summarise(records: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
-    """One row per (family, variant), in the order the pairs first occur."""
-    rows: dict[tuple[str, str], dict[str, Any]] = {}
+def _baseline(records: list[dict[str, Any]]) -> dict[tuple[str, int], set[str]]:
+    """Per (family, index): the robots that completed a cycle under the baseline variant.
+
+    The baseline is the first ``nominal...+nopeople`` variant of the batch (nominal
+    control without people); none, no baseline column.
+    """
+    names = [r["variant"] for r in records]
+    base = next((v for v in names if v.startswith("nominal") and v.endswith("+nopeople")), None)
+    out: dict[tuple[str, int], set[str]] = {}
     for rec in records:
+        if rec["variant"] == base and not rec.get("error"):
+            key = (rec["spec"]["family"], rec["spec"]["index"])
+            out[key] = {r["name"] for r in rec["per_robot"] if r["suffix_cycles"] >= 1}
+    return out
+
+
+def _vs_baseline(row: dict[str, Any], rec: dict[str, Any], base: dict[Any, set[str]]) -> None:
+    done = base.get((rec["spec"]["family"], rec["spec"]["index"]))
+    if done is None or rec.get("error"):
+        return
+    row["_bn"] += len(done)
+    row["_bk"] += sum(1 for r in rec["per_robot"] if r["name"] in done and r["suffix_cycles"] >= 1)
+
+
+def summarise(records: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One row per (family, variant), in the order the pairs first occur.
+
+    ``cycle_pct_vs_baseline``: of the robots that completed a cycle in the same scenario
+    under the baseline (see :func:`_baseline`), the % that completed one here.
+    """
+    recs = list(records)
+    base = _baseline(recs)
+    rows: dict[tuple[str, str], dict[str, Any]] = {}
+    for rec in recs:
         key = (rec["spec"]["family"], rec["variant"])
         row = rows.get(key)
         if row is None:
             row = rows[key] = {
                 "family": key[0], "variant": key[1], "episodes": 0, "errors": 0, "robots": 0,
                 "robot_hours": 0.0, "_cycle": 0, "_sat": 0, "trap_entries": 0, "collisions": 0,
-                "_replans": 0, "max_stalled_s": 0.0,
+                "_replans": 0, "max_stalled_s": 0.0, "_bn": 0, "_bk": 0,
             }  # fmt: skip
         _fold(row, rec)
+        _vs_baseline(row, rec, base)
     return [_finish(r) for r in rows.values()]

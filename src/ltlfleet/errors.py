@@ -48,7 +48,9 @@ class InfeasibleTaskError(LtlfleetError):
 
 
 class BudgetExceededError(LtlfleetError):
-    """Work would exceed a resource budget (:mod:`ltlfleet.limits`); the message says how to raise it.
+    """Work would exceed a resource budget (:mod:`ltlfleet.limits`).
+
+    The message names the budget, the size asked for and how to raise it.
 
     Exit status 4, except for a malformed budget option or entry, which is bad input (2).
     """

@@ -277,7 +277,7 @@ def _split(state: State) -> State:
     return _antichain(parts)
 
 
-def _safety_loops(state: State, terms: list[Term]) -> int:
+def _safety_loops(state: State, terms: list[Term], b: Builder) -> int:
     """Letters on which a disjunctive state may loop on itself with every mark.
 
     If a disjunct ``N`` of the state is a conjunction of ``G b`` (``b``
@@ -293,10 +293,13 @@ def _safety_loops(state: State, terms: list[Term]) -> int:
     for n in state:
         if not n or not all(c.op is Op.G and c.children[0].is_propositional() for c in n):
             continue
-        own = [t for t in terms if t[2] == n and t[1] == 0]
-        if len(own) != 1:
+        # The loop letters are those of N's OWN term: the merged term of the state
+        # that leads to N may also carry letters of other disjuncts (F(X G b) leads
+        # to G b on letters where b fails), on which the N thread is dead.
+        own = b.expand_state(n)
+        if len(own) != 1 or own[0][1] != 0 or own[0][2] != n:
             continue
-        if any(n <= t[2] and t is not own[0] for t in terms):
+        if any(n <= t[2] and not (t[2] == n and t[1] == 0) for t in terms):
             continue
         loops |= own[0][0]
     return loops
@@ -370,7 +373,7 @@ def build_tgba(
         else:
             terms = simplify_terms([t for n in state for t in b.expand_state(n)])
         if or_states:
-            loops = _safety_loops(state, terms) if split else 0
+            loops = _safety_loops(state, terms, b) if split else 0
             edges = state_edges(terms, loops, state)
             if split:
                 edges = [(lt, p, _split(d)) for lt, p, d in edges]

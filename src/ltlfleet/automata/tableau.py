@@ -25,7 +25,7 @@ from collections import deque
 
 from ltlfleet.automata.letters import LetterSpace
 from ltlfleet.automata.normal import is_gf, mk_and, mk_or
-from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel
+from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, sccs
 from ltlfleet.logic.formula import FALSE, TRUE, Formula, Op
 from ltlfleet.logic.implication import is_universal
 
@@ -360,11 +360,45 @@ def build_tgba(
     b = Builder(atoms) if builder is None else builder
     if f is FALSE:
         return Tgba(len(atoms), 0, 0, ((),))
+    no_loops: frozenset[State] = frozenset()
+    while True:
+        built = _construct(
+            f, b, or_states=or_states, split=split, max_states=max_states, no_loops=no_loops
+        )
+        if built is None:
+            return None
+        raw, looped = built
+        bad = _unsound_loops(raw, looped)
+        if not bad:
+            break
+        no_loops |= bad
+    k = len(b.promise_ids)
+    full_sets = (1 << k) - 1
+    edges_t: tuple[tuple[EdgeT, ...], ...] = tuple(
+        merge_parallel([(lt, full_sets & ~p, d) for lt, p, d in es]) for es in raw
+    )
+    return Tgba(len(atoms), k, 0, edges_t)
+
+
+RawEdges = list[list[tuple[int, int, int]]]
+
+
+def _construct(
+    f: Formula,
+    b: Builder,
+    *,
+    or_states: bool,
+    split: bool,
+    max_states: int,
+    no_loops: frozenset[State],
+) -> tuple[RawEdges, dict[int, tuple[State, int]]] | None:
+    """The raw edges ``(letters, promises, dst)`` and the states given safety loops."""
     start: State = frozenset((conjuncts(f),))
     if or_states:
         start = _split(start) if split else start
     ids: dict[State, int] = {start: 0}
-    raw: list[list[tuple[int, int, int]]] = []
+    raw: RawEdges = []
+    looped: dict[int, tuple[State, int]] = {}
     queue: deque[State] = deque([start])
     while queue:
         state = queue.popleft()
@@ -373,7 +407,9 @@ def build_tgba(
         else:
             terms = simplify_terms([t for n in state for t in b.expand_state(n)])
         if or_states:
-            loops = _safety_loops(state, terms, b) if split else 0
+            loops = _safety_loops(state, terms, b) if split and state not in no_loops else 0
+            if loops:
+                looped[len(raw)] = (state, loops)
             edges = state_edges(terms, loops, state)
             if split:
                 edges = [(lt, p, _split(d)) for lt, p, d in edges]
@@ -389,9 +425,28 @@ def build_tgba(
                 queue.append(nexts)
             out.append((letters, p, d))
         raw.append(out)
-    k = len(b.promise_ids)
-    full_sets = (1 << k) - 1
-    edges_t: tuple[tuple[EdgeT, ...], ...] = tuple(
-        merge_parallel([(lt, full_sets & ~p, d) for lt, p, d in es]) for es in raw
-    )
-    return Tgba(len(atoms), k, 0, edges_t)
+    return raw, looped
+
+
+def _unsound_loops(raw: RawEdges, looped: dict[int, tuple[State, int]]) -> frozenset[State]:
+    """States whose accepting safety loops could be taken by a run that does not stay.
+
+    The marks of a safety loop (see :func:`_safety_loops`) are justified only for a run
+    that stays in the state forever reading loop letters. That is the only way to take
+    the loop infinitely often when the state's SCC is the state alone and every edge
+    from the state back to itself is a loop edge (no promises, loop letters only).
+    """
+    if not looped:
+        return frozenset()
+    succ = [[d for _, _, d in es] for es in raw]
+    comp = sccs(len(raw), succ)
+    size: dict[int, int] = {}
+    for c in comp:
+        size[c] = size.get(c, 0) + 1
+    bad = []
+    for s, (state, loops) in looped.items():
+        alone = size[comp[s]] == 1
+        clean = all(p == 0 and lt & ~loops == 0 for lt, p, d in raw[s] if d == s)
+        if not (alone and clean):
+            bad.append(state)
+    return frozenset(bad)

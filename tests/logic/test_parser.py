@@ -23,6 +23,7 @@ from ltlfleet.logic import (
     Xor,
     ap,
     parse,
+    to_spot,
 )
 
 a, b, c = ap("a"), ap("b"), ap("c")
@@ -106,12 +107,13 @@ def test_atoms() -> None:
     assert parse('"my region"') == ap("my region")
     assert parse('"X"') == ap("X")
     assert parse('"a\\"b\\\\c"') == ap('a"b\\c')
-    # a maximal identifier is one atom unless it is exactly a keyword
-    assert parse("GFa") == ap("GFa")
-    assert parse("Fa") == ap("Fa")
-    assert parse("Xor") == ap("Xor")
+    # Spot's lexical rule: F, G, X not followed by a digit are operators
+    assert parse("GFa") == G(F(a))
+    assert parse("Fa") == F(a)
+    assert parse("Xor") == X(ap("or"))
     assert parse("truex") == ap("truex")
     assert parse("G F a") == G(F(a))
+    assert parse('"GFa"') == ap("GFa")
 
 
 def test_ltl2ba_style_bench_line() -> None:
@@ -191,6 +193,52 @@ def test_words_of_unary_operator_letters_are_operator_chains() -> None:
 
     assert parse_text("GF R8") == parse_text("G F R8")
     assert parse_text("XX a & FG b") == parse_text("X X a & F G b")
-    assert parse_text("GFa").op.name == "AP"
+    assert parse_text("GFa") == parse_text("G F a")
     assert parse_text('"FG"').name == "FG"
     assert str(parse_text('"FG" U a')) == '"FG" U a'
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("GFp1", "G F p1"),
+        ("FGp2", "F G p2"),
+        ("F1", '"F1"'),
+        ("X2b", '"X2b"'),
+        ("GF1", 'G "F1"'),
+        ("FGX1", 'F G "X1"'),
+        ("Xa U b", "(X a) U b"),
+        ("Goal", "G oal"),
+        ("(GFp1 | FGp2) & (GFp2 | FGp3)", "(G F p1 | F G p2) & (G F p2 | F G p3)"),
+    ],
+)
+def test_spot_lexical_rule(text: str, expected: str) -> None:
+    assert parse(text) == parse(expected)
+
+
+def test_spot_rule_atoms_print_back() -> None:
+    for name in ("F1", "X2b", "Goal", "Fridge", "GFa", "xGa"):
+        f = F(ap(name))
+        assert parse(to_spot(f)) == f, to_spot(f)
+
+
+def test_declared_atoms_win_over_operators() -> None:
+    declared = {"Goal", "Fridge", "R1"}
+    assert parse("[]<> Goal && <> Fridge", atoms=declared) == And(
+        G(F(ap("Goal"))), F(ap("Fridge"))
+    )
+    # words that are not declared still follow Spot's rule
+    assert parse("GFR1", atoms=declared) == G(F(ap("R1")))
+
+
+def test_declared_atom_ambiguous_with_operators() -> None:
+    with pytest.raises(LtlSyntaxError, match=r"'GFa' is ambiguous.*quotes.*G F a"):
+        parse("GFa", atoms={"a", "GFa"})
+    assert parse('"GFa" & G F a', atoms={"a", "GFa"}) == And(ap("GFa"), G(F(a)))
+
+
+@pytest.mark.parametrize("name", ["U", "R", "X", "G", "true", "xor"])
+def test_keyword_named_atom_must_be_quoted(name: str) -> None:
+    with pytest.raises(LtlSyntaxError, match=f"'{name}' is a declared region or label"):
+        parse(f"F {name}", atoms={name, "a"})
+    assert parse(f'F "{name}"', atoms={name, "a"}) == F(ap(name))

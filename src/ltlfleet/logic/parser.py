@@ -16,10 +16,20 @@ Precedence follows Spot, lowest first: ``->`` and ``<->`` (right associative),
 associative), then the unary ``! X F G``. So ``!a U b`` is ``(!a) U b`` and
 ``a -> b -> c`` is ``a -> (b -> c)``.
 
-A maximal identifier is one atom unless it is exactly a keyword or is made only of
-the letters ``F G X`` (``GF R8`` is ``G F R8``, as in Spot): ``GFa`` is the atom named
-``GFa``; write ``GF a`` or ``G F a`` for the formula, and quote an atom named ``"FG"``. In quoted
-atoms ``\\"`` and ``\\\\`` stand for a quote and a backslash.
+Identifiers follow Spot's lexical rule: a word starting with ``F``, ``G`` or ``X``
+reads that letter as a unary operator unless a digit follows it, and the rest of the
+word is read again by the same rule. So ``GFp1`` is ``G F p1``, ``Xa`` is ``X a``,
+``FGX1`` is ``F G X1``, while ``F1`` and ``X2b`` are atoms. An atom whose name starts
+with one of those letters (``"Goal"``) or spells a keyword (``"U"``, ``"true"``) is
+written in double quotes. In quoted atoms ``\\"`` and ``\\\\`` stand for a quote and a
+backslash.
+
+Where the atoms are known (a scenario's regions and labels), pass them as ``atoms``:
+a word that is exactly a declared atom is that atom even when it starts with F, G or
+X (``Goal``, ``Fridge``); a word that could also be read as operators applied to a
+declared atom (``GFa`` with atoms ``a`` and ``GFa`` declared) is an error asking for
+spaces or quotes; and a declared atom named like a keyword must be quoted where it
+is used as an operand (an unquoted use is an error naming it).
 
 Errors raise :class:`~ltlfleet.errors.LtlSyntaxError` with the 1-based column.
 
@@ -29,7 +39,7 @@ Errors raise :class:`~ltlfleet.errors.LtlSyntaxError` with the 1-based column.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
 
 from ltlfleet.errors import LtlSyntaxError
@@ -90,6 +100,9 @@ KEYWORDS: dict[str, str] = {
 
 _UNARY_LETTERS = frozenset("FGX")
 
+#: Tokens that cannot start an operand.
+_NO_OPERAND = frozenset({"eof", ")", "and", "or", "implies", "equiv", "xor", "U", "R", "W", "M"})
+
 _BINARY_TEMPORAL: dict[str, Callable[[Formula, Formula], Formula]] = {
     "U": U,
     "R": R,
@@ -123,8 +136,46 @@ def _is_ident_char(ch: str) -> bool:
     return ch.isascii() and (ch.isalnum() or ch == "_")
 
 
-def tokenize(text: str) -> list[Token]:
-    """Split ``text`` into tokens, ending with an ``eof`` token."""
+def _operator_prefix(word: str) -> int:
+    """How many leading letters of ``word`` Spot reads as unary operators (F, G, X)."""
+    k = 0
+    while k < len(word) and word[k] in _UNARY_LETTERS:
+        if k + 1 < len(word) and word[k + 1].isdigit():
+            break
+        k += 1
+    return k
+
+
+def _word_tokens(
+    text: str, word: str, col: int, atoms: Collection[str] | None
+) -> list[Token]:
+    """The tokens of one identifier (Spot's rule, or a declared atom)."""
+    k = _operator_prefix(word)
+    if atoms is not None and word in atoms and word not in KEYWORDS:
+        for cut in range(1, k + 1):
+            rest = word[cut:]
+            if rest in atoms and rest not in KEYWORDS:
+                ops = " ".join(word[:cut])
+                raise LtlSyntaxError(
+                    f"{word!r} is ambiguous: it is a declared atom and also {ops} {rest} "
+                    f"({rest!r} is declared too); write \"{word}\" in quotes for the atom "
+                    f"or '{ops} {rest}' with spaces for the operators",
+                    text=text,
+                    column=col,
+                )
+        return [Token("atom", word, col)]
+    out = [Token(c, c, col + m) for m, c in enumerate(word[:k])]
+    rest = word[k:]
+    if rest:
+        out.append(Token(KEYWORDS.get(rest, "atom"), rest, col + k))
+    return out
+
+
+def tokenize(text: str, atoms: Collection[str] | None = None) -> list[Token]:
+    """Split ``text`` into tokens, ending with an ``eof`` token.
+
+    ``atoms``, when given, are the declared atom names (see the module docstring).
+    """
     tokens: list[Token] = []
     i, n = 0, len(text)
     while i < n:
@@ -137,12 +188,7 @@ def tokenize(text: str) -> list[Token]:
             j = i + 1
             while j < n and _is_ident_char(text[j]):
                 j += 1
-            word = text[i:j]
-            if len(word) > 1 and set(word) <= _UNARY_LETTERS:
-                # ``GF R8``, ``XX a``: a word of F, G and X letters is a chain of operators.
-                tokens.extend(Token(c, c, col + k) for k, c in enumerate(word))
-            else:
-                tokens.append(Token(KEYWORDS.get(word, "atom"), word, col))
+            tokens.extend(_word_tokens(text, text[i:j], col, atoms))
             i = j
             continue
         if ch.isdigit():
@@ -196,10 +242,19 @@ def _quoted(text: str, start: int) -> tuple[str, int]:
 class _Parser:
     """Recursive descent, one method per precedence level."""
 
-    def __init__(self, text: str) -> None:
+    def __init__(self, text: str, atoms: Collection[str] | None = None) -> None:
         self.text = text
-        self.tokens = tokenize(text)
+        self.atoms = frozenset(atoms) if atoms is not None else frozenset()
+        self.tokens = tokenize(text, self.atoms if atoms is not None else None)
         self.pos = 0
+
+    def keyword_atom(self, tok: Token) -> LtlSyntaxError:
+        """The error for a declared atom named like a keyword used without quotes."""
+        return self.fail(
+            tok,
+            f"{tok.text!r} is a declared region or label named like an operator or "
+            f"constant; write it in quotes (\"{tok.text}\") where you mean the atom",
+        )
 
     def peek(self) -> Token:
         return self.tokens[self.pos]
@@ -271,9 +326,12 @@ class _Parser:
 
     def unary(self) -> Formula:
         prefix: list[Callable[[Formula], Formula]] = []
+        last: Token | None = None
         while (build := _UNARY.get(self.peek().kind)) is not None:
-            self.take()
+            last = self.take()
             prefix.append(build)
+        if last is not None and last.text in self.atoms and self.peek().kind in _NO_OPERAND:
+            raise self.keyword_atom(last)
         out = self.primary()
         for build in reversed(prefix):
             out = build(out)
@@ -283,6 +341,8 @@ class _Parser:
         tok = self.take()
         if tok.kind == "atom":
             return ap(tok.text)
+        if tok.kind != "(" and tok.text in self.atoms:
+            raise self.keyword_atom(tok)
         if tok.kind == "const":
             return TRUE if tok.text == "true" else FALSE
         if tok.kind == "(":
@@ -300,9 +360,13 @@ class _Parser:
         raise self.fail(tok, f"unexpected {what}: expected an operand")
 
 
-def parse(text: str) -> Formula:
-    """Parse one LTL formula (Spot or ltl2ba syntax); raise ``LtlSyntaxError`` if malformed."""
-    parser = _Parser(text)
+def parse(text: str, *, atoms: Collection[str] | None = None) -> Formula:
+    """Parse one LTL formula (Spot or ltl2ba syntax); raise ``LtlSyntaxError`` if malformed.
+
+    ``atoms`` are the declared atom names of a scenario (regions and labels), read as
+    atoms even where Spot's rule would read operators (see the module docstring).
+    """
+    parser = _Parser(text, atoms)
     try:
         return parser.parse()
     except RecursionError:

@@ -49,9 +49,14 @@ _INFIX = {
 }
 
 
+def _reads_as_operator(name: str) -> bool:
+    """Spot's lexical rule: ``F``, ``G`` or ``X`` not followed by a digit is an operator."""
+    return name[0] in "FGX" and not (len(name) > 1 and name[1].isdigit())
+
+
 def quote_atom(name: str) -> str:
     """The atom as Spot would write it: bare if a plain identifier, else double-quoted."""
-    if _IDENT.match(name) and name not in _KEYWORDS and not set(name) <= set("FGX"):
+    if _IDENT.match(name) and name not in _KEYWORDS and not _reads_as_operator(name):
         return name
     return '"' + name.replace("\\", "\\\\").replace('"', '\\"') + '"'
 

@@ -101,7 +101,8 @@ class Scenario(_Frozen):
 
     def task_formula(self, robot: str | int) -> Formula:
         spec = self.robots[robot] if isinstance(robot, int) else self.robot(robot)
-        return parse(spec.task)
+        # declared regions and labels are atoms even when they start with F, G or X
+        return parse(spec.task, atoms=self.workspace_model().atoms)
 
     def start_region(self, robot: str | int) -> int:
         """Index of the region the robot starts in."""
@@ -283,7 +284,7 @@ def _robot_problems(sc: Scenario, ws: Workspace) -> list[tuple[str, str]]:
                 why = f"overlaps the footprint of robots[{j}] ({other.name})"
                 problems.append((f"robots[{i}].start", why))
         try:
-            f = parse(r.task)
+            f = parse(r.task, atoms=atoms)
         except LtlSyntaxError as exc:
             why = f"column {exc.column}: {exc.reason} in {r.task!r}"
             problems.append((f"robots[{i}].task", why))

@@ -12,30 +12,41 @@ import argparse
 import importlib
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 
 from ltlfleet import __version__
 from ltlfleet.errors import LtlfleetError
 
-# Add a command by writing ltlfleet/cli/<name>.py with register() and listing it here.
-COMMANDS: tuple[str, ...] = (
-    "translate",
-    "plan",
-    "run",
-    "demo",
-    "agent",
-    "sim",
-)
+# Add a command by writing ltlfleet/cli/<name>.py with register() and listing it here
+# with the one-line help its register() gives (tests/cli/test_main.py checks they agree).
+# Only the module of the command being run is imported, so ``ltlfleet --help`` and
+# ``ltlfleet translate`` do not pay for numpy, scipy, pydantic or matplotlib.
+COMMANDS: dict[str, str] = {
+    "translate": "translate LTL formulas to Büchi automata (HOA, DOT, JSON)",
+    "plan": "optimal prefix-suffix plans of a scenario's robots",
+    "run": "simulate a scenario and write report.json and trajectories.png",
+    "demo": "run the paper's human-in-the-loop experiment and draw it",
+    "agent": "run one robot's agent against a simulator over Zenoh",
+    "sim": "run the simulator and clock of a distributed run (agents connect to it)",
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(load: Collection[str] | None = None) -> argparse.ArgumentParser:
+    """The ``ltlfleet`` parser; ``load`` lists the commands whose modules are imported.
+
+    Commands not loaded get a placeholder parser carrying their help line only, which is
+    all ``ltlfleet --help`` shows. ``None`` loads every command.
+    """
     parser = argparse.ArgumentParser(
         prog="ltlfleet",
         description="Plan and control multi-robot teams under LTL tasks.",
     )
     parser.add_argument("--version", action="version", version=f"ltlfleet {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMANDS:
+    for name, help_line in COMMANDS.items():
+        if load is not None and name not in load:
+            sub.add_parser(name, help=help_line)
+            continue
         try:
             module = importlib.import_module(f"ltlfleet.cli.{name}")
         except ModuleNotFoundError as exc:
@@ -46,9 +57,19 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _command_of(argv: Sequence[str]) -> str | None:
+    """The sub-command named in ``argv`` (its first non-option word), if any."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word if word in COMMANDS else None
+    return None
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    words = sys.argv[1:] if argv is None else list(argv)
+    command = _command_of(words)
+    parser = build_parser(() if command is None else (command,))
+    args = parser.parse_args(words)
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return 2

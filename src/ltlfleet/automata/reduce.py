@@ -81,42 +81,68 @@ def reverse_simulation(aut: Tgba) -> list[int] | None:
 
 
 def _refine(edges: tuple[tuple[EdgeT, ...], ...], rel: list[int]) -> list[int]:
-    """Largest simulation contained in ``rel`` for the edges given (worklist refinement)."""
+    """Largest simulation contained in ``rel`` for the edges given (worklist refinement).
+
+    The worklist is one bit set per state ``q`` of the candidates ``r`` to (re)check,
+    so re-queueing the predecessors of a broken pair is one integer operation per
+    predecessor of ``q``.
+    """
     n = len(edges)
     pred: list[set[int]] = [set() for _ in range(n)]
+    pred_bits = [0] * n
     for q, es in enumerate(edges):
         for _, _, d in es:
             pred[d].add(q)
-    todo: set[tuple[int, int]] = set()
-    for q in range(n):
-        bits = rel[q] & ~(1 << q)
-        while bits:
-            low = bits & -bits
-            bits ^= low
-            todo.add((q, low.bit_length() - 1))
-    while todo:
-        q, r = todo.pop()
-        if not rel[q] >> r & 1 or _matches(edges[q], edges[r], rel):
-            continue
-        rel[q] &= ~(1 << r)
-        # pairs whose check used (q, r) must be checked again
-        for q0 in pred[q]:
-            rq0 = rel[q0]
-            for r0 in pred[r]:
-                if q0 != r0 and rq0 >> r0 & 1:
-                    todo.add((q0, r0))
+            pred_bits[d] |= 1 << q
+    pending = [rel[q] & ~(1 << q) for q in range(n)]
+    memo: dict[tuple[int, int, int], int] = {}
+    active = [q for q in range(n) if pending[q]]
+    while active:
+        q = active.pop()
+        while pending[q]:
+            bits = pending[q]
+            pending[q] = 0
+            while bits:
+                low = bits & -bits
+                bits ^= low
+                if not rel[q] & low:
+                    continue
+                r = low.bit_length() - 1
+                if _matches(edges[q], r, edges[r], rel, memo):
+                    continue
+                rel[q] &= ~low
+                # pairs whose check used (q, r) must be checked again
+                for q0 in pred[q]:
+                    again = pred_bits[r] & rel[q0] & ~(1 << q0) & ~pending[q0]
+                    if again:
+                        if not pending[q0] and q0 != q:
+                            active.append(q0)
+                        pending[q0] |= again
     return rel
 
 
-def _matches(qe: tuple[EdgeT, ...], re: tuple[EdgeT, ...], rel: list[int]) -> bool:
+def _matches(
+    qe: tuple[EdgeT, ...],
+    r: int,
+    re: tuple[EdgeT, ...],
+    rel: list[int],
+    memo: dict[tuple[int, int, int], int],
+) -> bool:
+    """Whether every edge of ``q`` (``qe``) is matched by the edges ``re`` of ``r``.
+
+    ``memo`` caches, per (r, marks, simulators of the target), the letters on which
+    ``r`` matches; a relation row only shrinks, so a changed row is a new key.
+    """
     for letters, m, d in qe:
-        cover = 0
         dsim = rel[d]
-        for l2, m2, d2 in re:
-            if m & ~m2 == 0 and dsim >> d2 & 1:
-                cover |= l2
-                if not letters & ~cover:
-                    break
+        key = (r, m, dsim)
+        cover = memo.get(key)
+        if cover is None:
+            cover = 0
+            for l2, m2, d2 in re:
+                if m & ~m2 == 0 and dsim >> d2 & 1:
+                    cover |= l2
+            memo[key] = cover
         if letters & ~cover:
             return False
     return True

@@ -41,15 +41,52 @@ def _atom_masks(n: int) -> tuple[int, ...]:
     return tuple(masks)
 
 
+def exclusive_letters(n: int, groups: tuple[tuple[int, ...], ...]) -> int:
+    """How many letters over ``n`` atoms have at most one atom of each group true."""
+    grouped = sum(len(g) for g in groups)
+    count = 1 << (n - grouped)
+    for g in groups:
+        count *= len(g) + 1
+    return count
+
+
 class LetterSpace:
-    """The letters over ``n`` atoms, with helpers to build and read letter sets."""
+    """The letters over ``n`` atoms, with helpers to build and read letter sets.
 
-    __slots__ = ("_masks", "full", "n")
+    With exclusive ``groups`` (tuples of atom indices, pairwise disjoint, of which at
+    most one atom holds at a time) only the letters that respect the groups exist:
+    ``[]<> R1 && ... && []<> R30`` over 30 exclusive regions has 31 letters, not
+    ``2**30``. Letter ``j`` is then ``self.letters[j]`` (a mask of true atoms), and a
+    guard read back by :meth:`to_cubes` is exact on those letters only (on a letter
+    with two atoms of one group true it may hold or not).
+    """
 
-    def __init__(self, n: int) -> None:
+    __slots__ = ("_free", "_groups", "_masks", "full", "letters", "n")
+
+    def __init__(self, n: int, groups: tuple[tuple[int, ...], ...] = ()) -> None:
         self.n = n
-        self.full = (1 << (1 << n)) - 1
-        self._masks = _atom_masks(n)
+        self._groups = tuple(g for g in groups if len(g) >= 2)
+        if not self._groups:
+            self.letters: tuple[int, ...] | None = None
+            self._free: tuple[int, ...] = tuple(range(n))
+            self.full = (1 << (1 << n)) - 1
+            self._masks = _atom_masks(n)
+            return
+        grouped = {i for g in self._groups for i in g}
+        self._free = tuple(i for i in range(n) if i not in grouped)
+        letters = [0]
+        for g in self._groups:
+            letters = [x | c for x in letters for c in (0, *(1 << i for i in g))]
+        for i in self._free:
+            letters = [x | c for x in letters for c in (0, 1 << i)]
+        self.letters = tuple(sorted(letters))
+        self.full = (1 << len(self.letters)) - 1
+        masks = [0] * n
+        for j, word in enumerate(self.letters):
+            for i in range(n):
+                if word >> i & 1:
+                    masks[i] |= 1 << j
+        self._masks = tuple(masks)
 
     def atom(self, i: int) -> int:
         """Letters in which atom ``i`` is true."""
@@ -88,6 +125,8 @@ class LetterSpace:
         """An irredundant disjunction of cubes ``(pos, neg)`` covering exactly ``s``."""
         if s == 0:
             return ()
+        if self.letters is not None:
+            return self._exclusive_cubes(s)
         pos = neg = 0
         for i, m in enumerate(self._masks):
             if s & m == s:
@@ -98,6 +137,60 @@ class LetterSpace:
             return ((pos, neg),)
         cubes, _ = self._isop(s, s, self.n - 1)
         return tuple(sorted(cubes, key=lambda c: (bin(c[0] | c[1]).count("1"), c)))
+
+    def _exclusive_cubes(self, s: int) -> tuple[tuple[int, int], ...]:
+        """Cubes of a letter set over exclusive groups: group choices times free-atom cubes.
+
+        Letters are split into the choice made in each group and the free atoms; choice
+        tuples with the same set of free-atom letters share the free atoms' ISOP. With
+        one group, a set of choices that includes "none" is one cube of negated atoms
+        (the excluded ones); otherwise each choice is a cube of its positive atom.
+        """
+        assert self.letters is not None
+        free = self._free
+        by_choice: dict[tuple[int, ...], int] = {}
+        bits = s
+        while bits:
+            low = bits & -bits
+            bits ^= low
+            word = self.letters[low.bit_length() - 1]
+            choice = tuple(next((i for i in g if word >> i & 1), -1) for g in self._groups)
+            local = sum(1 << k for k, i in enumerate(free) if word >> i & 1)
+            by_choice[choice] = by_choice.get(choice, 0) | 1 << local
+        by_free: dict[int, list[tuple[int, ...]]] = {}
+        for choice, local_set in by_choice.items():
+            by_free.setdefault(local_set, []).append(choice)
+        sub = LetterSpace(len(free))
+        out: list[tuple[int, int]] = []
+        for local_set, choices in by_free.items():
+            fcubes = []
+            for p, q in sub.to_cubes(local_set):
+                rp = sum(1 << i for k, i in enumerate(free) if p >> k & 1)
+                rq = sum(1 << i for k, i in enumerate(free) if q >> k & 1)
+                fcubes.append((rp, rq))
+            for cp, cn in self._choice_cubes(choices):
+                out += [(cp | fp, cn | fn) for fp, fn in fcubes]
+        return tuple(sorted(set(out), key=lambda c: (bin(c[0] | c[1]).count("1"), c)))
+
+    def _choice_cubes(self, choices: list[tuple[int, ...]]) -> list[tuple[int, int]]:
+        if len(self._groups) == 1:
+            group = self._groups[0]
+            taken = {c[0] for c in choices}
+            if len(taken) == len(group) + 1:
+                return [(0, 0)]
+            if -1 in taken:
+                return [(0, sum(1 << i for i in group if i not in taken))]
+            return [(1 << i, 0) for i in sorted(taken)]
+        out = []
+        for choice in choices:
+            pos = neg = 0
+            for g, i in zip(self._groups, choice, strict=True):
+                if i < 0:
+                    neg |= sum(1 << a for a in g)
+                else:
+                    pos |= 1 << i
+            out.append((pos, neg))
+        return out
 
     def _isop(self, lo: int, up: int, var: int) -> tuple[list[tuple[int, int]], int]:
         if lo == 0:

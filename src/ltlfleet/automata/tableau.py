@@ -26,6 +26,7 @@ from collections import deque
 from ltlfleet.automata.letters import LetterSpace
 from ltlfleet.automata.normal import is_gf, mk_and, mk_or
 from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, sccs
+from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
 from ltlfleet.logic.formula import FALSE, TRUE, Formula, Op
 from ltlfleet.logic.implication import is_universal
 
@@ -44,9 +45,17 @@ def conjuncts(f: Formula) -> frozenset[Formula]:
 class Builder:
     """Expansion memo tables for one translation (shared by calls of :func:`build_tgba`)."""
 
-    def __init__(self, atoms: tuple[str, ...], *, suspend: bool = False) -> None:
+    def __init__(
+        self,
+        atoms: tuple[str, ...],
+        *,
+        suspend: bool = False,
+        space: LetterSpace | None = None,
+        budgets: Budgets = DEFAULT_BUDGETS,
+    ) -> None:
         self.suspend = suspend
-        self.space = LetterSpace(len(atoms))
+        self.budgets = budgets
+        self.space = LetterSpace(len(atoms)) if space is None else space
         self.atom_index = {a: i for i, a in enumerate(atoms)}
         self.promise_ids: dict[Formula, int] = {}
         self.exp_memo: dict[Formula, list[Term]] = {}
@@ -422,6 +431,7 @@ def _construct(
                 d = ids[nexts] = len(ids)
                 if max_states and d >= max_states:
                     return None
+                check(b.budgets, "automaton_states", d + 1, what="LTL translation (tableau)")
                 queue.append(nexts)
             out.append((letters, p, d))
         raw.append(out)

@@ -22,17 +22,21 @@ from __future__ import annotations
 
 import itertools
 import re
+from collections.abc import Iterable
+from dataclasses import dataclass
 
 from ltlfleet.automata.abstract import abstract, concretize
 from ltlfleet.automata.buchi import Buchi, Edge
 from ltlfleet.automata.degeneralize import degeneralize, has_levels
-from ltlfleet.automata.letters import LetterSpace
+from ltlfleet.automata.fairness import gf_conjunction
+from ltlfleet.automata.letters import LetterSpace, exclusive_letters
 from ltlfleet.automata.normal import fold_weak_untils, mk_and, mk_or, nnf
 from ltlfleet.automata.reduce import reduce_simulation
 from ltlfleet.automata.tableau import Builder, build_tgba
 from ltlfleet.automata.tgba import Tgba, compress, letter_blocks, prune_useless, unpack
 from ltlfleet.logic.formula import FALSE, TRUE, Formula, Op
 from ltlfleet.logic.implication import is_universal
+from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
 
 #: Disjunctive states are tried only below this many per-term states (time bound).
 OR_STATES_LIMIT = 128
@@ -62,9 +66,55 @@ def _simplify(f: Formula) -> Formula:
     return simplify(f)
 
 
+@dataclass(frozen=True, slots=True)
+class Alphabet:
+    """What one translation works over: the atoms (bit order), letters and budgets."""
+
+    atoms: tuple[str, ...]
+    space: LetterSpace
+    budgets: Budgets = DEFAULT_BUDGETS
+
+    @property
+    def exclusive(self) -> bool:
+        return self.space.letters is not None
+
+
+def alphabet(
+    f: Formula,
+    exclusive: Iterable[Iterable[str]] = (),
+    budgets: Budgets = DEFAULT_BUDGETS,
+) -> Alphabet:
+    """The alphabet of ``f``: its atoms, with the exclusive groups restricted to them.
+
+    Raises :class:`~ltlfleet.errors.BudgetExceededError` when the translator would
+    enumerate more letters than ``budgets.alphabet_letters``.
+    """
+    atoms = atom_order(f)
+    index = {a: i for i, a in enumerate(atoms)}
+    groups: list[tuple[int, ...]] = []
+    used: set[str] = set()
+    for group in exclusive:
+        members = tuple(dict.fromkeys(a for a in group if a in index))
+        overlap = used.intersection(members)
+        if overlap:
+            raise ValueError(f"atom {sorted(overlap)[0]!r} is in two exclusive groups")
+        used.update(members)
+        if len(members) >= 2:
+            groups.append(tuple(sorted(index[a] for a in members)))
+    letters = exclusive_letters(len(atoms), tuple(groups))
+    check(
+        budgets,
+        "alphabet_letters",
+        letters,
+        what=f"LTL translation over {len(atoms)} atoms"
+        + (" (exclusive groups: declare more with --exclusive-ap)" if not groups else ""),
+    )
+    return Alphabet(atoms, LetterSpace(len(atoms), tuple(groups)), budgets)
+
+
 def translate_tgbas(f: Formula, *, simplify: bool = True) -> list[Tgba]:
     """Reduced TGBAs of ``f`` (over letter sets) from every construction variant tried."""
-    tgbas, blocks = _reduced_tgbas(f, simplify=simplify)
+    tgbas, blocks = _reduced_tgbas(f, alphabet(f), simplify=simplify)
     if blocks is None:
         return tgbas
     return [_unpacked(t, blocks) for t in tgbas]
@@ -75,20 +125,22 @@ def _unpacked(aut: Tgba, blocks: tuple[int, ...]) -> Tgba:
     return Tgba(aut.num_atoms, aut.num_sets, aut.initial, edges, aut.state_based, aut.accepting)
 
 
-def _reduced_tgbas(f: Formula, *, simplify: bool) -> tuple[list[Tgba], tuple[int, ...] | None]:
+def _reduced_tgbas(
+    f: Formula, ab: Alphabet, *, simplify: bool
+) -> tuple[list[Tgba], tuple[int, ...] | None]:
     """Reduced TGBAs of every variant, over block sets when that compresses the letters.
 
     The formula is taken as simplified and, when that changes it, with weak untils
     folded in too; each goes through the per-term, disjunctive-state and suspension
     constructions (see :func:`_variants`).
     """
-    atoms = atom_order(f)
-    g = _drop_trivial(nnf(_simplify(f) if simplify else f), atoms)
+    atoms = ab.atoms
+    g = _drop_trivial(nnf(_simplify(f) if simplify else f), ab)
     raw: list[Tgba] = []
     for h in dict.fromkeys((fold_weak_untils(g), g)):
-        raw += _variants(h, atoms)
+        raw += _variants(h, ab)
     blocks = None
-    if len(atoms) >= COMPRESS_ATOMS:
+    if len(atoms) >= COMPRESS_ATOMS and not ab.exclusive:
         blocks = letter_blocks(raw, (1 << len(atoms)) // 8)
     if blocks is not None:
         raw = [compress(t, blocks) for t in raw]
@@ -100,9 +152,10 @@ def _reduced_tgbas(f: Formula, *, simplify: bool) -> tuple[list[Tgba], tuple[int
     return out, blocks
 
 
-def _variants(g: Formula, atoms: tuple[str, ...]) -> list[Tgba]:
+def _variants(g: Formula, ab: Alphabet) -> list[Tgba]:
     """Per-term states, plus disjunctive states and suspension when not much larger."""
-    builder = Builder(atoms)
+    atoms = ab.atoms
+    builder = Builder(atoms, space=ab.space, budgets=ab.budgets)
     plain = build_tgba(g, atoms, or_states=False, builder=builder)
     assert plain is not None
     out = [plain]
@@ -114,7 +167,7 @@ def _variants(g: Formula, atoms: tuple[str, ...]) -> list[Tgba]:
         for split in (True, False)
     ]
     if _has_suspendable_or(g):
-        susp_builder = Builder(atoms, suspend=True)
+        susp_builder = Builder(atoms, suspend=True, space=ab.space, budgets=ab.budgets)
         others.append(build_tgba(g, atoms, or_states=False, max_states=cap, builder=susp_builder))
     out += [t for t in others if t is not None]
     return out
@@ -127,15 +180,16 @@ COMPRESS_ATOMS = 9
 TRIVIAL_CHECK_SIZE = 40
 
 
-def _empty(h: Formula, atoms: tuple[str, ...]) -> bool:
+def _empty(h: Formula, ab: Alphabet) -> bool:
     """Whether the NNF formula ``h`` is unsatisfiable (its tableau has no accepting cycle)."""
-    tgba = build_tgba(h, atoms, or_states=False, max_states=64)
+    builder = Builder(ab.atoms, space=ab.space, budgets=ab.budgets)
+    tgba = build_tgba(h, ab.atoms, or_states=False, max_states=64, builder=builder)
     if tgba is None:
         return False
     return not any(prune_useless(tgba).edges)
 
 
-def _drop_trivial(g: Formula, atoms: tuple[str, ...]) -> Formula:
+def _drop_trivial(g: Formula, ab: Alphabet) -> Formula:
     """Remove conjuncts implied by the others and disjuncts implying the others.
 
     The syntactic simplifier misses some (``(X a U b) | !X(a U (a & b))`` is valid;
@@ -144,7 +198,7 @@ def _drop_trivial(g: Formula, atoms: tuple[str, ...]) -> Formula:
     """
     if g.size() > TRIVIAL_CHECK_SIZE or g.is_propositional():
         return g
-    if g.op is Op.OR and _empty(nnf(g, True), atoms):
+    if g.op is Op.OR and _empty(nnf(g, True), ab):
         return TRUE
     if g.op not in (Op.AND, Op.OR):
         return g
@@ -156,7 +210,7 @@ def _drop_trivial(g: Formula, atoms: tuple[str, ...]) -> Formula:
         rest = [k for k in kept if k is not c]
         # a conjunct is redundant if rest & !c is unsatisfiable, a disjunct if c & !rest is
         negated = [nnf(c, True), *rest] if conj else [c, *(nnf(k, True) for k in rest)]
-        if _empty(mk_and(*negated), atoms):
+        if _empty(mk_and(*negated), ab):
             kept = rest
     if not kept:
         return TRUE if conj else FALSE
@@ -175,28 +229,42 @@ def translate_tgba(f: Formula, *, simplify: bool = True) -> Tgba:
     return min(translate_tgbas(f, simplify=simplify), key=_size)
 
 
-def translate(f: Formula, *, simplify: bool = True) -> Buchi:
+def translate(
+    f: Formula,
+    *,
+    simplify: bool = True,
+    exclusive: Iterable[Iterable[str]] = (),
+    budgets: Budgets = DEFAULT_BUDGETS,
+) -> Buchi:
     """A state-based Büchi automaton accepting exactly the words that satisfy ``f``.
 
     ``simplify=False`` skips the formula simplifier (the automaton reductions still
     run); it exists to test the translation and the simplifier separately.
+    ``exclusive`` lists groups of atoms of which at most one holds at any time (the
+    regions of a workspace): the translation then works over the letters that respect
+    the groups only, and the automaton is exact on such words (on a word where two
+    atoms of one group hold together its behaviour is unspecified).
     The automaton's atoms are those of ``f``, in natural order. An unsatisfiable
     formula gives one non-accepting state without edges. Formulas with many atoms
     are translated with independent Boolean blocks abstracted (see
-    :mod:`ltlfleet.automata.abstract`).
+    :mod:`ltlfleet.automata.abstract`). Work beyond ``budgets`` (letters enumerated,
+    automaton states) raises :class:`~ltlfleet.errors.BudgetExceededError`.
     """
+    groups = tuple(tuple(g) for g in exclusive)
+    fair = gf_conjunction(f, groups)
+    if fair is not None:
+        return fair
     body, blocks = abstract(f)
     if not blocks:
-        return _translate(f, simplify=simplify)
-    nba = _translate(body, simplify=simplify)
+        return _translate(f, alphabet(f, groups, budgets), simplify=simplify)
+    nba = _translate(body, alphabet(body, groups, budgets), simplify=simplify)
     return concretize(nba, blocks, atom_order(f), name=str(f) if _has_printer() else "")
 
 
-def _translate(f: Formula, *, simplify: bool) -> Buchi:
+def _translate(f: Formula, ab: Alphabet, *, simplify: bool) -> Buchi:
     """:func:`translate` without the propositional abstraction."""
-    atoms = atom_order(f)
     finalists: list[Tgba] = []
-    tgbas, blocks = _reduced_tgbas(f, simplify=simplify)
+    tgbas, blocks = _reduced_tgbas(f, ab, simplify=simplify)
     for tgba in tgbas:
         candidates: list[Tgba] = []
         variants: list[tuple[str, tuple[int, ...] | None]] = [("top", None)]
@@ -221,7 +289,7 @@ def _translate(f: Formula, *, simplify: bool) -> Buchi:
     ba = min((reduce_simulation(c) for c in finalists), key=_size)
     if blocks is not None:
         ba = _unpacked(ba, blocks)
-    return to_buchi(ba, atoms, name=str(f) if _has_printer() else "")
+    return to_buchi(ba, ab.atoms, name=str(f) if _has_printer() else "", space=ab.space)
 
 
 def _size(aut: Tgba) -> tuple[int, int]:
@@ -236,11 +304,13 @@ def _has_printer() -> bool:
     return True
 
 
-def to_buchi(aut: Tgba, atoms: tuple[str, ...], *, name: str = "") -> Buchi:
+def to_buchi(
+    aut: Tgba, atoms: tuple[str, ...], *, name: str = "", space: LetterSpace | None = None
+) -> Buchi:
     """The public :class:`Buchi` of a state-based working automaton."""
     if not aut.state_based:
         raise ValueError("to_buchi needs a state-based automaton; degeneralize first")
-    space = LetterSpace(len(atoms))
+    space = LetterSpace(len(atoms)) if space is None else space
     edges = tuple(
         tuple(
             Edge(space.to_guard(letters), dst)

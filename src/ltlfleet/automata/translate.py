@@ -107,7 +107,7 @@ def alphabet(
         "alphabet_letters",
         letters,
         what=f"LTL translation over {len(atoms)} atoms"
-        + (" (exclusive groups: declare more with --exclusive-ap)" if not groups else ""),
+        + ("" if groups else " (declare atoms of which at most one holds with --exclusive-ap)"),
     )
     return Alphabet(atoms, LetterSpace(len(atoms), tuple(groups)), budgets)
 

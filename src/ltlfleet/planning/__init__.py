@@ -17,7 +17,13 @@ suffix[0], V_P, trap regions).
 
 from ltlfleet.planning.explain import explain_infeasible
 from ltlfleet.planning.plan import Plan
-from ltlfleet.planning.product import ProductGraph, Task, compile_task, with_obstacles
+from ltlfleet.planning.product import (
+    ProductGraph,
+    Task,
+    compile_task,
+    exclusive_regions,
+    with_obstacles,
+)
 from ltlfleet.planning.replan import PlanTable, optimal_plan, plan_table, plan_value
 from ltlfleet.planning.robots import RobotPlan, compile_robot_tasks, plan_robots
 
@@ -29,6 +35,7 @@ __all__ = [
     "Task",
     "compile_robot_tasks",
     "compile_task",
+    "exclusive_regions",
     "explain_infeasible",
     "optimal_plan",
     "plan_robots",

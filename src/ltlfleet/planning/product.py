@@ -22,6 +22,7 @@ import numpy.typing as npt
 import scipy.sparse as sp
 
 from ltlfleet.automata import Buchi
+from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
 from ltlfleet.planning.potentials import potentials
 from ltlfleet.planning.search import BoolArray, FloatArray, IntArray, nontrivial_scc
 from ltlfleet.world.transition_system import TransitionSystem
@@ -216,8 +217,33 @@ def _analyse(
     )
 
 
-def compile_task(ts: TransitionSystem, nba: Buchi) -> Task:
-    """Build the product of ``ts`` and ``nba`` once, with its potentials."""
+def exclusive_regions(ts: TransitionSystem) -> tuple[str, ...]:
+    """The region names that hold in their own region only: one exclusive atom group.
+
+    Regions do not overlap, so at most one of these atoms is true in any label; the
+    translator uses that to work over ``n + 1`` letters instead of ``2**n``. Extra
+    labels (``charger``) are never in the group, nor a region name that some other
+    region also carries as a label.
+    """
+    where: dict[str, list[int]] = {}
+    for i, lab in enumerate(ts.labels):
+        for a in lab:
+            where.setdefault(a, []).append(i)
+    return tuple(n for i, n in enumerate(ts.names) if where.get(n) == [i])
+
+
+def compile_task(ts: TransitionSystem, nba: Buchi, *, budgets: Budgets = DEFAULT_BUDGETS) -> Task:
+    """Build the product of ``ts`` and ``nba`` once, with its potentials.
+
+    Each region's label is read against the guards once (no letter is enumerated); a
+    product larger than ``budgets.product_states`` raises BudgetExceededError first.
+    """
+    check(
+        budgets,
+        "product_states",
+        ts.num_regions * nba.num_states,
+        what=f"product of {ts.num_regions} regions and {nba.num_states} Büchi states",
+    )
     mask_id, succ, graph = build_product(ts, nba)
     return _analyse(ts, nba, mask_id, succ, graph)
 

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from ltlfleet.automata.translate import translate
 from ltlfleet.planning.plan import Plan
-from ltlfleet.planning.product import Task, compile_task
+from ltlfleet.planning.product import Task, compile_task, exclusive_regions
 from ltlfleet.planning.replan import optimal_plan
 from ltlfleet.world.scenario import Scenario
 
@@ -38,7 +38,9 @@ def compile_robot_tasks(scenario: Scenario) -> tuple[Task, ...]:
     out = []
     for i, robot in enumerate(scenario.robots):
         if robot.task not in by_text:
-            by_text[robot.task] = compile_task(ts, translate(scenario.task_formula(i)))
+            # region names are mutually exclusive atoms (one region at a time)
+            nba = translate(scenario.task_formula(i), exclusive=[exclusive_regions(ts)])
+            by_text[robot.task] = compile_task(ts, nba)
         out.append(by_text[robot.task])
     return tuple(out)
 

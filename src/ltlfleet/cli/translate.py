@@ -12,7 +12,7 @@ skipped) is translated in one process and the automata are printed one after the
 other in input order (HOA: each ending in ``--END--``; DOT: one digraph each; JSON:
 one array holding an object per formula). A line that fails is reported on stderr
 with its line number and column, the others are still translated, and the exit
-status is 2 at the end. With ``-o FILE`` the output is written to a temporary file
+status is 2 at the end (4 if a formula exceeded a budget, see ``--budget``). With ``-o FILE`` the output is written to a temporary file
 in the same directory and renamed into place, so an error never leaves a
 half-written file.
 """
@@ -56,7 +56,56 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument("--format", choices=FORMATS, default="hoa", help="output format (default hoa)")
     p.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
+    p.add_argument(
+        "--exclusive-ap",
+        action="append",
+        default=[],
+        metavar="A,B,C",
+        help="atoms of which at most one holds at a time (repeatable, as in Spot); "
+        "the automaton is exact on such words",
+    )
+    p.add_argument(
+        "--budget",
+        action="append",
+        default=[],
+        metavar="NAME=N",
+        help="raise a limit, e.g. --budget alphabet_letters=1000000 (exit status 4 when "
+        "a translation exceeds one)",
+    )
     p.set_defaults(func=run)
+
+
+def _exclusive_groups(options: list[str]) -> list[list[str]]:
+    """``["a,b", "c,d"]`` -> ``[["a", "b"], ["c", "d"]]``; a malformed group is an error."""
+    groups = []
+    for text in options:
+        names = [n.strip().strip('"') for n in text.split(",")]
+        if any(not n for n in names) or len(names) < 2:
+            raise LtlfleetError(
+                f"--exclusive-ap {text!r}: expected two or more atom names separated by commas"
+            )
+        groups.append(names)
+    seen: set[str] = set()
+    for g in groups:
+        twice = seen.intersection(g)
+        if twice:
+            raise LtlfleetError(f"--exclusive-ap: atom {sorted(twice)[0]!r} is in two groups")
+        seen.update(g)
+    return groups
+
+
+def _configured(args: argparse.Namespace) -> Callable[[Formula], Buchi]:
+    """The translator with the command line's exclusive groups and budgets."""
+    from ltlfleet.limits import Budgets, parse_budget_option
+
+    groups = _exclusive_groups(args.exclusive_ap)
+    budgets = Budgets().with_overrides(dict(parse_budget_option(b) for b in args.budget))
+    fn = cast(Callable[..., Buchi], _translator())
+
+    def translate(formula: Formula) -> Buchi:
+        return fn(formula, exclusive=groups, budgets=budgets)
+
+    return translate
 
 
 def _translator() -> Callable[[Formula], Buchi]:
@@ -94,8 +143,9 @@ def run(args: argparse.Namespace) -> int:
     if (args.formula is None) == (args.file is None):
         raise LtlfleetError("give either one FORMULA or -F FILE (not both)")
     if args.file is None:
+        translate = _configured(args)
         formula = parse(args.formula)  # LtlSyntaxError: main prints it with its caret, exit 2
-        text = _render(_translator()(formula), formula, args.format)
+        text = _render(translate(formula), formula, args.format)
         _emit([text], args.output)
         return 0
     return _run_file(args)
@@ -113,12 +163,13 @@ def _read_lines(path: str) -> list[str]:
 
 
 def _run_file(args: argparse.Namespace) -> int:
-    translate = _translator()
+    translate = _configured(args)
     where = "<stdin>" if args.file == "-" else args.file
     stream = args.output is None and args.format != "json"
     chunks: list[str] = []
     objects: list[dict[str, Any]] = []
     failed = 0
+    status = 0
     for number, line in enumerate(_read_lines(args.file), start=1):
         stripped = line.strip()
         if not stripped or stripped.startswith("#"):
@@ -128,6 +179,7 @@ def _run_file(args: argparse.Namespace) -> int:
             nba = translate(formula)
         except LtlSyntaxError as exc:
             failed += 1
+            status = max(status, 2)
             caret = " " * (exc.column - 1) + "^"
             print(
                 f"ltlfleet translate: {where}:{number}: column {exc.column}: {exc.reason}\n"
@@ -137,6 +189,7 @@ def _run_file(args: argparse.Namespace) -> int:
             continue
         except LtlfleetError as exc:
             failed += 1
+            status = max(status, exc.exit_status)
             print(f"ltlfleet translate: {where}:{number}: {exc}", file=sys.stderr)
             continue
         if args.format == "json":
@@ -152,7 +205,7 @@ def _run_file(args: argparse.Namespace) -> int:
         _emit(chunks, args.output)
     if failed:
         print(f"ltlfleet translate: {failed} formula(s) failed", file=sys.stderr)
-        return 2
+        return status
     return 0
 
 

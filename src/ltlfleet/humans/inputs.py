@@ -21,7 +21,7 @@ from __future__ import annotations
 import bisect
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Literal
 
 from ltlfleet.dynamics import Command, UnicycleParams
@@ -65,6 +65,7 @@ class Timeline:
 
     segments: dict[str, tuple[Segment, ...]]
     starts: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    period_s: float | None = None  # replay each robot's rows every period_s from its first
 
     def __post_init__(self) -> None:
         if not self.starts:
@@ -72,36 +73,64 @@ class Timeline:
                                 for r, segs in self.segments.items()})
 
     @staticmethod
-    def from_rows(rows: Iterable[HumanTimelineRow]) -> Timeline:
+    def from_rows(rows: Iterable[HumanTimelineRow], *, period_s: float | None = None) -> Timeline:
         """Group rows by robot and sort them by time (stable for equal times).
+
+        With ``period_s`` the rows repeat: from a robot's first row on, time is taken
+        modulo ``period_s`` (which must exceed the span of that robot's rows).
 
         >>> rows = [HumanTimelineRow(time_s=2.0, robot="r1", v_mps=0.1),
         ...         HumanTimelineRow(time_s=1.0, robot="r1", takeover=False)]
         >>> Timeline.from_rows(rows).at("r1", 1.5).takeover
         False
+        >>> looped = Timeline.from_rows(rows, period_s=4.0)
+        >>> looped.at("r1", 5.5).takeover, looped.at("r1", 6.5).v_mps
+        (False, 0.1)
         """
         grouped: dict[str, list[Segment]] = {}
         for row in rows:
             seg = Segment(row.time_s, row.v_mps, row.w_radps, row.takeover, row.target)
             grouped.setdefault(row.robot, []).append(seg)
-        return Timeline(
-            {robot: tuple(sorted(segs, key=lambda s: s.start_s)) for robot, segs in grouped.items()}
-        )
+        segments = {r: tuple(sorted(segs, key=lambda s: s.start_s)) for r, segs in grouped.items()}
+        if period_s is not None:
+            for robot, segs in segments.items():
+                span = segs[-1].start_s - segs[0].start_s
+                if not (math.isfinite(period_s) and period_s > span):
+                    raise ValueError(
+                        f"loop period {period_s:g} s must exceed the span of {robot}'s rows "
+                        f"({span:g} s)"
+                    )
+        return Timeline(segments, period_s=period_s)
+
+    def _local_time(self, robot: str, t_s: float) -> float:
+        """``t_s`` folded into the first period of a looping timeline (else unchanged)."""
+        starts = self.starts.get(robot, ())
+        if self.period_s is None or not starts or t_s < starts[0]:
+            return t_s
+        # a tolerance so that a tick at exactly k * period (a sum of dt_s) starts the loop
+        k = math.floor((t_s - starts[0]) / self.period_s + _CLOCK_TOL_S)
+        return max(starts[0], t_s - k * self.period_s)
 
     def robots(self) -> frozenset[str]:
         return frozenset(self.segments)
 
     def at(self, robot: str, t_s: float) -> Segment | None:
         """The segment in force for ``robot`` at time ``t_s`` (None before its first row)."""
-        k = bisect.bisect_right(self.starts.get(robot, ()), t_s)
+        k = bisect.bisect_right(self.starts.get(robot, ()), self._local_time(robot, t_s))
         return self.segments[robot][k - 1] if k > 0 else None
 
     def driven_intervals(self, robot: str, end_s: float) -> tuple[tuple[float, float], ...]:
-        """Time intervals in which the script has the person holding the robot."""
+        """Time intervals before ``end_s`` in which the script has the person holding the robot."""
         segs = self.segments.get(robot, ())
+        if not segs:
+            return ()
+        if self.period_s is not None:  # unroll the loop up to end_s
+            n = max(1, math.ceil((end_s - segs[0].start_s) / self.period_s))
+            segs = tuple(replace(g, start_s=g.start_s + k * self.period_s)
+                         for k in range(n) for g in segs)  # fmt: skip
         out: list[tuple[float, float]] = []
         for i, seg in enumerate(segs):
-            stop = segs[i + 1].start_s if i + 1 < len(segs) else end_s
+            stop = min(end_s, segs[i + 1].start_s if i + 1 < len(segs) else end_s)
             if seg.takeover and stop > seg.start_s:
                 if out and math.isclose(out[-1][1], seg.start_s):
                     out[-1] = (out[-1][0], stop)

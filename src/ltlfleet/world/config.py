@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 Strategy = Literal["nominal", "local-comm", "comm-free"]
 
@@ -168,10 +168,39 @@ class HumanInputSpec(_Frozen):
     end_s: float | None = None
     timeline: str | None = Field(default=None, description="CSV/YAML: time, robot, v, w, ...")
     entries: tuple[HumanTimelineRow, ...] = ()
+    loop: bool = Field(default=False, description="scripted: replay the rows every "
+                       "loop_period_s, counted from the robot's first row")
+    loop_period_s: float | None = Field(
+        default=None, gt=0, description="with loop: the period (default: twice the span of the "
+        "rows, so the last row -- typically a let-go -- holds as long as the script ran)"
+    )
     target: Literal["person", "obstacle", "trap", "robot"] = "person"
     joystick_index: int = Field(default=0, ge=0, description="pygame joystick device number")
     axis_v: int = Field(default=1, ge=0, description="stick axis for speed (pushed up = fast)")
     axis_w: int = Field(default=0, ge=0, description="stick axis for turn rate (left = +)")
+
+
+    @model_validator(mode="after")
+    def _period_spans_rows(self) -> HumanInputSpec:
+        rows = [r.time_s for r in self.entries if r.robot == self.robot]
+        if self.loop and self.loop_period_s is not None and rows:
+            span = max(rows) - min(rows)
+            if self.loop_period_s <= span:
+                raise ValueError(
+                    f"loop_period_s {self.loop_period_s:g} must exceed the span of the rows "
+                    f"({span:g} s)"
+                )
+        return self
+
+
+def loop_period(spec: HumanInputSpec, rows: tuple[HumanTimelineRow, ...]) -> float | None:
+    """The replay period of a scripted input (None when it does not loop)."""
+    if not spec.loop or not rows:
+        return None
+    if spec.loop_period_s is not None:
+        return spec.loop_period_s
+    times = [r.time_s for r in rows]
+    return max(2.0 * (max(times) - min(times)), 1.0)
 
 
 class RuntimeParams(_Frozen):

@@ -22,7 +22,7 @@ from ltlfleet.errors import MissingExtraError, ScenarioError
 from ltlfleet.geometry import Shape
 from ltlfleet.humans.inputs import TargetKind, Timeline, adversarial_command, nearest_target
 from ltlfleet.runtime.strategies import AgentContext, HumanInputSource, HumanView
-from ltlfleet.world.config import HumanInputSpec
+from ltlfleet.world.config import HumanInputSpec, loop_period
 
 __all__ = ["AdversarialSource", "ScriptedSource", "make", "static_shapes"]
 
@@ -114,4 +114,8 @@ def make(spec: HumanInputSpec, ctx: AgentContext, scenario_dir: Path) -> HumanIn
     rows = tuple(r for r in spec.entries if r.robot == spec.robot)
     if not rows:
         raise ScenarioError(f"human input for {spec.robot}: the timeline has no rows for it")
-    return ScriptedSource(spec.robot, Timeline.from_rows(rows), adversary)
+    try:
+        timeline = Timeline.from_rows(rows, period_s=loop_period(spec, rows))
+    except ValueError as exc:
+        raise ScenarioError(f"human input for {spec.robot}: {exc}") from None
+    return ScriptedSource(spec.robot, timeline, adversary)

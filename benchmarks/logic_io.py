@@ -1,4 +1,4 @@
-"""Benchmark: LTL syntax and automaton I/O over ../shared/ltl/bench.ltl.
+"""Benchmark: LTL syntax and automaton I/O over benchmarks/data/bench.ltl.
 
 For every formula: parse, print (Spot syntax), NNF, simplify (first call; the
 simplifier memoises, so later calls on the same formula are free), and, for the
@@ -23,7 +23,7 @@ from typing import Any, TypeVar
 from ltlfleet.automata import parse_hoa, to_hoa, translate
 from ltlfleet.logic import Formula, nnf, parse, simplify, to_spot
 
-DEFAULT_FILE = Path(__file__).resolve().parents[1] / ".." / "shared" / "ltl" / "bench.ltl"
+DEFAULT_FILE = Path(__file__).resolve().parent / "data" / "bench.ltl"
 
 
 def _tree_size(f: Formula) -> int:

@@ -68,13 +68,14 @@ def long_run(duration_s: float, every_s: float) -> dict[str, Any]:
     kinds = [e.kind for e in res.events if e.robot == human.robot]
     first = min(r.time_s for r in human.entries)
     loops = math.ceil((duration_s - first) / period)
+    last = round(period / sc.dt_s)
     checks = {
         "collisions_zero": report["totals"]["collisions"] == 0,
         "all_satisfied": bool(report["totals"]["all_satisfied"]),
         "trace_length_ok": len(res.trace.times_s) == round(duration_s / sc.dt_s) + 1,
         "takeovers_one_per_loop": kinds.count("takeover") == loops,
         "handbacks_one_per_loop": kinds.count("handback") >= loops - 1,
-        "driven_in_last_loop": bool(res.trace.human_driven[-round(period / sc.dt_s):, rosie1].any()),
+        "driven_in_last_loop": bool(res.trace.human_driven[-last:, rosie1].any()),
     }
     return {
         "duration_s": duration_s,

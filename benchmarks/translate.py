@@ -1,4 +1,4 @@
-"""Benchmark: LTL -> state-based Büchi translation over ../shared/ltl/bench.ltl.
+"""Benchmark: LTL -> state-based Büchi translation over benchmarks/data/bench.ltl.
 
 Translates every formula in-process, several times each (the reported time is
 the median of the repeats), and prints one row per family (the ``# [name]``
@@ -22,7 +22,7 @@ from pathlib import Path
 from ltlfleet.automata import translate
 from ltlfleet.logic.parser import parse
 
-DEFAULT_FILE = Path(__file__).resolve().parents[1] / ".." / "shared" / "ltl" / "bench.ltl"
+DEFAULT_FILE = Path(__file__).resolve().parent / "data" / "bench.ltl"
 SPOT_TOTAL, LTL3BA_TOTAL, LTL2BA_TOTAL = 1211, 1466, 1963
 SPOT_FAMILY = {"robot": 181, "and-gf": 65}
 

@@ -6,6 +6,17 @@ its message on one line and exits non-zero, without a traceback.
 
 from __future__ import annotations
 
+# The exit statuses of every ltlfleet command (docs/exit-codes.md; tests/cli/test_exit_codes.py)
+EXIT_OK = 0
+EXIT_FAILURE = 1  # a solver failed, an optional extra is missing (or a bug: with traceback)
+EXIT_BAD_INPUT = 2  # a bad file, option, formula, scenario; a usage error (argparse)
+EXIT_INFEASIBLE = 3  # a task has no accepting run in its workspace
+EXIT_BUDGET = 4  # work would exceed a resource budget (docs/limits.md)
+EXIT_RUN_INCOMPLETE = 5  # ltlfleet agent: the run ended before the simulator said done
+EXIT_INTERRUPTED = 130  # Ctrl-C (SIGINT)
+EXIT_PIPE_CLOSED = 141  # the reader of stdout went away (128 + SIGPIPE)
+EXIT_TERMINATED = 143  # SIGTERM (ltlfleet sim and agent close their sessions first)
+
 
 class LtlfleetError(Exception):
     """Base class of every error ltlfleet raises on purpose."""
@@ -48,7 +59,7 @@ class InfeasibleTaskError(LtlfleetError):
 
 
 class BudgetExceededError(LtlfleetError):
-    """Work would exceed a resource budget (:mod:`ltlfleet.limits`); the message says how to raise it.
+    """Work would exceed a resource budget (:mod:`ltlfleet.limits`); the message says how.
 
     Exit status 4, except for a malformed budget option or entry, which is bad input (2).
     """

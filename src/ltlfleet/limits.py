@@ -35,11 +35,11 @@ class Budgets:
 
     automaton_states: int = 100_000  # states of a translated (generalized) Büchi automaton
     product_states: int = 5_000_000  # reachable states of a product automaton
-    grid_cells: int = 1_000_000  # cells of a grid workspace (rows * cols)
+    grid_cells: int = 250_000  # cells of a grid workspace (rows * cols): ~20 s, ~0.6 GB
     tree_samples: int = 100_000  # samples of one local sampling tree (Algorithm 1)
     people: int = 1_000  # people in a scenario
     robots: int = 200  # robots in a scenario
-    ticks: int = 1_000_000  # simulated ticks of a run (duration / dt)
+    ticks: int = 100_000  # simulated ticks of a run (duration / dt): 2.8 h at 0.1 s
 
     @staticmethod
     def names() -> tuple[str, ...]:

@@ -15,13 +15,11 @@ from ltlfleet.logic.parser import parse
 from support.lasso import accepts, holds
 from support.strategies import formulas, lasso_words
 
-BENCH = Path(__file__).resolve().parents[2] / ".." / "shared" / "ltl" / "bench.ltl"
+BENCH = Path(__file__).resolve().parents[2] / "benchmarks" / "data" / "bench.ltl"
 ATOMS = ("a", "b", "c")
 
 
 def _bench_formulas() -> list[str]:
-    if not BENCH.exists():
-        return []
     lines = (ln.strip() for ln in BENCH.read_text().splitlines())
     return [ln for ln in lines if ln and not ln.startswith("#")]
 

@@ -17,12 +17,10 @@ from support.lasso import accepts, holds
 
 
 def _has_translate() -> bool:
-    try:
-        from ltlfleet.cli.translate import _translator
+    """The translator is part of the build: a broken import fails these tests, never skips."""
+    from ltlfleet.cli.translate import _translator
 
-        _translator()
-    except Exception:
-        return False
+    _translator()
     return True
 
 
@@ -185,7 +183,7 @@ def test_usage_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
     capsys.readouterr()
     if _has_translate():
         missing = tmp_path / "nope.ltl"
-        assert main(["translate", "-F", str(missing)]) == 1
+        assert main(["translate", "-F", str(missing)]) == 2  # bad input (docs/exit-codes.md)
         assert f"cannot read {missing}" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["translate", "a", "--format", "svg"])
@@ -196,7 +194,7 @@ def test_output_into_a_missing_directory_is_a_clear_error(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     target = tmp_path / "no" / "such" / "aut.hoa"
-    assert main(["translate", "F a", "-o", str(target)]) == 1
+    assert main(["translate", "F a", "-o", str(target)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"ltlfleet translate: error: cannot write {target}")
     assert "Traceback" not in err

@@ -123,9 +123,7 @@ def test_ltl2ba_style_bench_line() -> None:
 def test_whole_benchmark_file_parses() -> None:
     from pathlib import Path
 
-    bench = Path(__file__).resolve().parents[3] / "shared" / "ltl" / "bench.ltl"
-    if not bench.exists():
-        pytest.skip(f"{bench} not present")
+    bench = Path(__file__).resolve().parents[2] / "benchmarks" / "data" / "bench.ltl"
     lines = [s for s in bench.read_text().splitlines() if s.strip() and not s.startswith("#")]
     assert len(lines) >= 200
     for line in lines:

@@ -143,9 +143,7 @@ def test_nnf_pushes_negations() -> None:
 def _bench_formulas() -> list[Formula]:
     from pathlib import Path
 
-    bench = Path(__file__).resolve().parents[3] / "shared" / "ltl" / "bench.ltl"
-    if not bench.exists():
-        pytest.skip(f"{bench} not present")
+    bench = Path(__file__).resolve().parents[2] / "benchmarks" / "data" / "bench.ltl"
     lines = bench.read_text().splitlines()
     return [parse(s) for s in lines if s.strip() and not s.lstrip().startswith("#")]
 

@@ -14,6 +14,12 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from ltlfleet.cli._options import (
+    nonnegative_int,
+    nonnegative_seconds,
+    positive_seconds,
+    unit_fraction,
+)
 from ltlfleet.errors import ScenarioError
 from ltlfleet.runtime.distributed import LOCKSTEP_ZENOH_CONFIG
 from ltlfleet.runtime.zenoh_bus import ZenohSettings
@@ -43,11 +49,15 @@ def add_zenoh_arguments(p: argparse.ArgumentParser, *, default_mode: str) -> Non
 
 def add_fault_arguments(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("faults and clock (override the scenario's runtime: section)")
-    g.add_argument("--drop-fraction", type=float, metavar="F", help="drop this share of messages")
-    g.add_argument("--delay", type=float, metavar="S", help="delay messages by S seconds")
-    g.add_argument("--delay-fraction", type=float, metavar="F", help="share of messages delayed")
-    g.add_argument("--fault-seed", type=int, metavar="N", help="seed of the fault draws")
-    g.add_argument("--tick-timeout", type=float, metavar="S",
+    g.add_argument("--drop-fraction", type=unit_fraction, metavar="F",
+                   help="drop this share of messages")  # fmt: skip
+    g.add_argument("--delay", type=nonnegative_seconds, metavar="S",
+                   help="delay messages by S seconds")  # fmt: skip
+    g.add_argument("--delay-fraction", type=unit_fraction, metavar="F",
+                   help="share of messages delayed")  # fmt: skip
+    g.add_argument("--fault-seed", type=nonnegative_int, metavar="N",
+                   help="seed of the fault draws")  # fmt: skip
+    g.add_argument("--tick-timeout", type=positive_seconds, metavar="S",
                    help="wall-clock wait for the agents' commands of one tick")  # fmt: skip
     g.add_argument("--real-time", action="store_true", help="pace the clock at wall time")
     g.add_argument("--runtime-json", metavar="JSON", help=argparse.SUPPRESS)

@@ -20,6 +20,13 @@ from ltlfleet.cli._netopts import (
     runtime_params,
     zenoh_settings,
 )
+from ltlfleet.cli._options import (
+    add_budget_argument,
+    budget_overrides,
+    nonnegative_int,
+    positive_seconds,
+)
+from ltlfleet.errors import EXIT_RUN_INCOMPLETE
 from ltlfleet.io.scenario import load_scenario
 from ltlfleet.runtime.agent_process import prepare_agent, run_agent
 from ltlfleet.runtime.distributed import faulty
@@ -43,10 +50,11 @@ def register(subparsers: Any) -> None:
     p.add_argument("--listen", action="append", default=[], metavar="ENDPOINT",
                    help="also listen here (peer mode)")  # fmt: skip
     p.add_argument("--strategy", default=None, metavar="NAME", help="override the strategy")
-    p.add_argument("--seed", type=int, default=None, metavar="N",
+    p.add_argument("--seed", type=nonnegative_int, default=None, metavar="N",
                    help="the run's seed (fault draws, sampling trees); default: the scenario's")
-    p.add_argument("--sim-timeout", type=float, default=30.0, metavar="S",
+    p.add_argument("--sim-timeout", type=positive_seconds, default=30.0, metavar="S",
                    help="give up when the simulator is silent this long")  # fmt: skip
+    add_budget_argument(p)
     add_zenoh_arguments(p, default_mode="client")
     add_fault_arguments(p)
     p.set_defaults(func=_handler)
@@ -54,7 +62,7 @@ def register(subparsers: Any) -> None:
 
 def _handler(args: argparse.Namespace) -> int:
     exit_on_sigterm()
-    sc = load_scenario(args.scenario)
+    sc = load_scenario(args.scenario, budgets=budget_overrides(args))
     params = runtime_params(args, sc.runtime)
     robot = sc.robot(args.robot).name
     seed = sc.seed if args.seed is None else args.seed
@@ -72,4 +80,4 @@ def _handler(args: argparse.Namespace) -> int:
     resumed = summary.resumed_at_tick
     note = "" if resumed is None else f", resumed at tick {resumed}"
     print(f"agent {robot}: {summary.reason} after {summary.ticks} ticks{note}", file=sys.stderr)
-    return 0 if summary.reason == "done" else 4
+    return 0 if summary.reason == "done" else EXIT_RUN_INCOMPLETE

@@ -17,6 +17,7 @@ from typing import Any
 from rich.console import Console
 
 from ltlfleet.cli._console import table_console
+from ltlfleet.cli._options import positive_seconds
 from ltlfleet.cli.run import execute, summary_table
 from ltlfleet.errors import ScenarioError
 from ltlfleet.io.scenario import parse_scenario_text
@@ -43,7 +44,7 @@ def register(subparsers: Any) -> None:
         "package) into ./ltlfleet-demo/ and print where the figure is.",
     )
     p.add_argument("--out", type=Path, default=Path("ltlfleet-demo"), metavar="DIR")
-    p.add_argument("--duration", type=float, default=None, metavar="S")
+    p.add_argument("--duration", type=positive_seconds, default=None, metavar="S")
     p.add_argument("--animate", action="store_true", help="also write trajectories.gif")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=_handler)

@@ -13,9 +13,10 @@ import importlib
 import os
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 from ltlfleet import __version__
-from ltlfleet.errors import LtlfleetError
+from ltlfleet.errors import EXIT_BAD_INPUT, EXIT_BUDGET, EXIT_FAILURE, LtlfleetError
 
 # Add a command by writing ltlfleet/cli/<name>.py with register() and listing it here.
 COMMANDS: tuple[str, ...] = (
@@ -28,8 +29,15 @@ COMMANDS: tuple[str, ...] = (
 )
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors on one line (status 2) with a pointer to --help, not the whole usage."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="ltlfleet",
         description="Plan and control multi-robot teams under LTL tasks.",
     )
@@ -56,6 +64,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         status: int = args.func(args)
     except LtlfleetError as exc:
         print(f"ltlfleet {args.command}: error: {exc}", file=sys.stderr)
+        if isinstance(exc.__cause__, OSError | UnicodeError) and exc.exit_status == EXIT_FAILURE:
+            return EXIT_BAD_INPUT  # a file that cannot be read or written is bad input
         return exc.exit_status
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
@@ -65,6 +75,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 141
+    except OSError as exc:  # a path given on the command line that cannot be read or written
+        print(f"ltlfleet {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except MemoryError:
+        print(f"ltlfleet {args.command}: error: out of memory; lower the sizes of the input "
+              "or the budgets (docs/limits.md)", file=sys.stderr)  # fmt: skip
+        return EXIT_BUDGET
     return status
 
 

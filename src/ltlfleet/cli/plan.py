@@ -23,6 +23,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ltlfleet.cli._options import add_budget_argument, budget_overrides
+from ltlfleet.cli._progress import stage
+
 __all__ = ["plan_json", "register", "run"]
 
 
@@ -37,6 +40,8 @@ def register(subparsers: Any) -> None:
     p.add_argument("--robot", action="append", metavar="NAME", help="only this robot (repeatable)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.add_argument("--plot", type=Path, metavar="FILE.png", help="draw the plans to a PNG file")
+    p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    add_budget_argument(p)
     p.set_defaults(func=run)
 
 
@@ -112,8 +117,11 @@ def run(args: argparse.Namespace) -> int:
     from ltlfleet.io.scenario import load_scenario
     from ltlfleet.planning import plan_robots
 
-    scenario = load_scenario(args.scenario)
-    plans = plan_robots(scenario, args.robot)
+    quiet = getattr(args, "quiet", False)
+    with stage(f"loading {args.scenario} (building the workspace)", quiet=quiet):
+        scenario = load_scenario(args.scenario, budgets=budget_overrides(args))
+    with stage("compiling the product automata and planning", quiet=quiet):
+        plans = plan_robots(scenario, args.robot)
     doc = plan_json(str(args.scenario), scenario, plans)
     if args.json:
         json.dump(doc, sys.stdout, indent=2)

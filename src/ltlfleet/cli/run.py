@@ -17,13 +17,20 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from ltlfleet.cli._console import table_console
+from ltlfleet.cli._options import (
+    add_budget_argument,
+    budget_overrides,
+    nonnegative_int,
+    positive_seconds,
+)
+from ltlfleet.cli._progress import stage
 from ltlfleet.errors import ScenarioError
 from ltlfleet.io.report import build_report, write_report
 from ltlfleet.io.scenario import load_scenario
 from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.setup import prepare, run_scenario
 from ltlfleet.runtime.strategies import STRATEGIES
-from ltlfleet.world.scenario import Scenario
+from ltlfleet.world.scenario import Scenario, check_sizes
 
 __all__ = ["execute", "register"]
 
@@ -36,8 +43,9 @@ def register(subparsers: Any) -> None:
         "(and an animated GIF with --animate) to the output directory.",
     )
     p.add_argument("scenario", type=Path, help="scenario YAML file")
-    p.add_argument("--duration", type=float, default=None, metavar="S", help="seconds to simulate")
-    p.add_argument("--seed", type=int, default=None, metavar="N", help="random seed")
+    p.add_argument("--duration", type=positive_seconds, default=None, metavar="S",
+                   help="seconds to simulate")  # fmt: skip
+    p.add_argument("--seed", type=nonnegative_int, default=None, metavar="N", help="random seed")
     p.add_argument(
         "--out", type=Path, default=None, metavar="DIR",
         help="output directory (default: ltlfleet-runs/<scenario name>)",
@@ -48,6 +56,7 @@ def register(subparsers: Any) -> None:
     )  # fmt: skip
     p.add_argument("--animate", action="store_true", help="also write trajectories.gif")
     p.add_argument("--quiet", action="store_true", help="no progress bar or table")
+    add_budget_argument(p)
     from ltlfleet.cli.sim import add_distributed_arguments  # distributed runtime (H8)
 
     add_distributed_arguments(p)
@@ -95,7 +104,9 @@ def execute(
     """Run, write the outputs to ``out``; return the result, the report and the PNG path."""
     from ltlfleet.io.plot_run import plot_run
 
-    prep = prepare(scenario, strategy=strategy, scenario_dir=scenario_dir, seed=seed)
+    check_sizes(scenario, duration_s=duration_s)
+    with stage("compiling the product automata and planning", quiet=console is None):
+        prep = prepare(scenario, strategy=strategy, scenario_dir=scenario_dir, seed=seed)
     total = scenario.duration_s if duration_s is None else duration_s
     if console is None:
         result = run_scenario(
@@ -129,7 +140,9 @@ def execute(
 
 
 def _handler(args: argparse.Namespace) -> int:
-    scenario = load_scenario(args.scenario)
+    with stage(f"loading {args.scenario} (building the workspace)", quiet=args.quiet):
+        scenario = load_scenario(args.scenario, budgets=budget_overrides(args))
+    check_sizes(scenario, duration_s=args.duration)
     stem = scenario.name or args.scenario.stem
     out = args.out if args.out is not None else Path("ltlfleet-runs") / stem
     console = None if args.quiet else Console(stderr=True)

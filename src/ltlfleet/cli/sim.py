@@ -24,6 +24,13 @@ from ltlfleet.cli._netopts import (
     runtime_params,
     zenoh_settings,
 )
+from ltlfleet.cli._options import (
+    add_budget_argument,
+    budget_overrides,
+    nonnegative_int,
+    positive_seconds,
+)
+from ltlfleet.cli._progress import stage
 from ltlfleet.errors import ScenarioError
 from ltlfleet.io.report import build_report, write_report
 from ltlfleet.io.scenario import load_scenario
@@ -33,7 +40,7 @@ from ltlfleet.runtime.sim_server import SimServer, TransportStats
 from ltlfleet.runtime.wire import Topics
 from ltlfleet.runtime.zenoh_bus import ZenohBus
 from ltlfleet.world.config import RuntimeParams
-from ltlfleet.world.scenario import Scenario
+from ltlfleet.world.scenario import Scenario, check_sizes
 
 __all__ = ["execute_distributed", "parse_restart", "register", "write_outputs"]
 
@@ -50,15 +57,17 @@ def register(subparsers: Any) -> None:
                    help="zenoh endpoint to listen on, e.g. tcp/0.0.0.0:7447")  # fmt: skip
     p.add_argument("--connect", action="append", default=[], metavar="ENDPOINT",
                    help="also connect to these endpoints")  # fmt: skip
-    p.add_argument("--duration", type=float, default=None, metavar="S", help="seconds to simulate")
-    p.add_argument("--seed", type=int, default=None, metavar="N", help="random seed")
+    p.add_argument("--duration", type=positive_seconds, default=None, metavar="S",
+                   help="seconds to simulate")  # fmt: skip
+    p.add_argument("--seed", type=nonnegative_int, default=None, metavar="N", help="random seed")
     p.add_argument("--strategy", default=None, metavar="NAME",
                    help="strategy name recorded in the report (the agents choose theirs)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="output directory (default: ltlfleet-runs/<scenario name>)")
-    p.add_argument("--wait-agents", type=float, default=None, metavar="S",
+    p.add_argument("--wait-agents", type=positive_seconds, default=None, metavar="S",
                    help="wait this long for every agent (default: runtime.startup_timeout_s)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_budget_argument(p)
     add_zenoh_arguments(p, default_mode="router")
     add_fault_arguments(p)
     p.set_defaults(func=_handler)
@@ -142,7 +151,9 @@ def execute_distributed(
 
 def _handler(args: argparse.Namespace) -> int:
     exit_on_sigterm()
-    sc = load_scenario(args.scenario)
+    with stage(f"loading {args.scenario} (building the workspace)", quiet=args.quiet):
+        sc = load_scenario(args.scenario, budgets=budget_overrides(args))
+    check_sizes(sc, duration_s=args.duration)
     params = runtime_params(args, sc.runtime)
     stem = sc.name or args.scenario.stem
     out = args.out if args.out is not None else Path("ltlfleet-runs") / stem

@@ -22,6 +22,7 @@ import numpy.typing as npt
 import scipy.sparse as sp
 
 from ltlfleet.automata import Buchi
+from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
 from ltlfleet.planning.potentials import potentials
 from ltlfleet.planning.search import BoolArray, FloatArray, IntArray, nontrivial_scc
 from ltlfleet.world.transition_system import TransitionSystem
@@ -216,8 +217,16 @@ def _analyse(
     )
 
 
-def compile_task(ts: TransitionSystem, nba: Buchi) -> Task:
-    """Build the product of ``ts`` and ``nba`` once, with its potentials."""
+def compile_task(
+    ts: TransitionSystem, nba: Buchi, *, budgets: Budgets = DEFAULT_BUDGETS, what: str = ""
+) -> Task:
+    """Build the product of ``ts`` and ``nba`` once, with its potentials.
+
+    Refuses (:class:`~ltlfleet.errors.BudgetExceededError`) before allocating when the
+    product has more states (regions x Büchi states) than ``budgets.product_states``.
+    """
+    size = ts.num_regions * nba.num_states
+    check(budgets, "product_states", size, what=what or "product automaton")
     mask_id, succ, graph = build_product(ts, nba)
     return _analyse(ts, nba, mask_id, succ, graph)
 

@@ -38,7 +38,10 @@ def compile_robot_tasks(scenario: Scenario) -> tuple[Task, ...]:
     out = []
     for i, robot in enumerate(scenario.robots):
         if robot.task not in by_text:
-            by_text[robot.task] = compile_task(ts, translate(scenario.task_formula(i)))
+            by_text[robot.task] = compile_task(
+                ts, translate(scenario.task_formula(i)), budgets=scenario.limits(),
+                what=f"product of robot {robot.name}",
+            )  # fmt: skip
         out.append(by_text[robot.task])
     return tuple(out)
 

@@ -65,7 +65,8 @@ def prepare_agent(
 ) -> RobotParts:
     """Compile and plan one robot's task and build its strategy (as ``setup.prepare`` does)."""
     i = sc.robot_index(robot)
-    task = compile_task(sc.transition_system(), translate(parse(sc.robots[i].task)))
+    task = compile_task(sc.transition_system(), translate(parse(sc.robots[i].task)),
+                        budgets=sc.limits())  # fmt: skip
     return robot_parts(sc, i, task, strategy=strategy, scenario_dir=scenario_dir, seed=seed)
 
 

@@ -96,7 +96,8 @@ def _compile(sc: Scenario, cache: dict[str, Task]) -> list[Task]:
     tasks = []
     for r in sc.robots:
         if r.task not in cache:
-            cache[r.task] = compile_task(ts, translate(parse(r.task)))
+            cache[r.task] = compile_task(ts, translate(parse(r.task)), budgets=sc.limits(),
+                                         what=f"product of robot {r.name}")  # fmt: skip
         tasks.append(cache[r.task])
     return tasks
 

@@ -77,7 +77,8 @@ def world_model(sc: Scenario, *, strategy: str | None = None) -> WorldSide:
     humans = {h.robot for h in sc.human_inputs}
     for i, spec in enumerate(sc.robots):
         if spec.task not in cache:
-            cache[spec.task] = compile_task(ts, translate(parse(spec.task)))
+            cache[spec.task] = compile_task(ts, translate(parse(spec.task)),
+                                            budgets=sc.limits())  # fmt: skip
         task = cache[spec.task]
         start = Pose(spec.start.x_m, spec.start.y_m, spec.start.theta_rad)
         bounds = UnicycleParams(spec.v_max_mps, spec.w_max_radps)

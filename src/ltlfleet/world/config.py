@@ -12,13 +12,14 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
+
+from ltlfleet.world._strict import StrictModel
 
 Strategy = Literal["nominal", "local-comm", "comm-free"]
 
 
-class _Frozen(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+_Frozen = StrictModel  # frozen, extra keys refused, numbers finite and in range
 
 
 class NominalParams(_Frozen):
@@ -222,7 +223,7 @@ class RuntimeParams(_Frozen):
         description="which messages faults apply to: sim->agent views, agent->sim commands, "
         "agent->agent broadcasts",
     )
-    fault_seed: int | None = Field(None, description="None: derived from the scenario seed")
+    fault_seed: int | None = Field(None, ge=0, description="None: derived from the scenario seed")
     tick_timeout_s: float = Field(
         0.25, gt=0, description="wall-clock wait for the agents' commands of one tick"
     )

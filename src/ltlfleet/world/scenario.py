@@ -15,10 +15,11 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
-from pydantic import Field, PrivateAttr, ValidationError
+from pydantic import Field, PrivateAttr, ValidationError, field_validator
 
-from ltlfleet.errors import LtlSyntaxError, ScenarioError
+from ltlfleet.errors import BudgetExceededError, LtlSyntaxError, ScenarioError
 from ltlfleet.geometry import Point
+from ltlfleet.limits import DEFAULT_BUDGETS, Budgets
 from ltlfleet.logic import Formula, parse
 from ltlfleet.world.config import (
     HumanInputSpec,
@@ -32,6 +33,7 @@ from ltlfleet.world.config import (
 from ltlfleet.world.grid import grid_workspace
 from ltlfleet.world.polygons import polygon_workspace
 from ltlfleet.world.regions import Region, Workspace
+from ltlfleet.world.scenario_limits import check_sizes
 from ltlfleet.world.scenario_models import (
     GoalSeekingMotion,
     GridSpec,
@@ -65,13 +67,30 @@ class Scenario(_Frozen):
     runtime: RuntimeParams = Field(default_factory=lambda: RuntimeParams.model_validate({}))
     gamma: float = Field(10.0, gt=0, description="suffix weight of the plan cost")
     connectivity: Literal[4, 8] = 4
-    duration_s: float = Field(60.0, gt=0)
-    dt_s: float = Field(0.1, gt=0)
-    seed: int = 0
+    duration_s: float = Field(60.0, gt=0, le=1e7)
+    dt_s: float = Field(0.1, ge=1e-3, le=10.0)
+    seed: int = Field(0, ge=0)
+    budgets: dict[str, int] = Field(
+        default_factory=dict, description="resource budgets raised or lowered (docs/limits.md)"
+    )
     # Caches remember what they were built from, so a model_copy(update=...) that changes
     # the workspace or the connectivity never sees a stale model.
     _workspace: tuple[WorkspaceSpec, Workspace] | None = PrivateAttr(None)
     _ts: tuple[Workspace, int, TransitionSystem] | None = PrivateAttr(None)
+
+    @field_validator("budgets")
+    @classmethod
+    def _known_budgets(cls, value: dict[str, int]) -> dict[str, int]:
+        for name, n in value.items():
+            if name not in Budgets.names():
+                raise ValueError(f"unknown budget {name!r} (known: {', '.join(Budgets.names())})")
+            if n < 1:
+                raise ValueError(f"budget {name} must be a positive integer, got {n}")
+        return value
+
+    def limits(self) -> Budgets:
+        """The budgets of this scenario: the defaults with its ``budgets:`` entries."""
+        return DEFAULT_BUDGETS.with_overrides(self.budgets)
 
     def workspace_model(self) -> Workspace:
         """The workspace (built once, then cached)."""
@@ -328,8 +347,17 @@ def _raise(problems: list[tuple[str, str]], source: str) -> None:
     raise ScenarioError("\n".join(lines))
 
 
-def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<scenario>") -> Scenario:
-    """Validate ``data`` (parsed YAML) into a :class:`Scenario`; ScenarioError on any problem."""
+def scenario_from_dict(
+    data: Mapping[str, Any],
+    *,
+    source: str = "<scenario>",
+    budgets: Mapping[str, int] | None = None,
+) -> Scenario:
+    """Validate ``data`` (parsed YAML) into a :class:`Scenario`; ScenarioError on any problem.
+
+    ``budgets`` (the CLI's ``--budget NAME=N``) override the file's ``budgets:`` entries;
+    sizes beyond a budget raise BudgetExceededError before the workspace is built.
+    """
     if not isinstance(data, Mapping):
         got = type(data).__name__
         raise ScenarioError(f"{source}: <top>: a scenario must be a mapping of keys, got {got}")
@@ -338,6 +366,12 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<scenario>") -
     except ValidationError as exc:
         _raise(_pydantic_problems(exc), source)
         raise  # unreachable: _raise always raises
+    if budgets:
+        sc = sc.model_copy(update={"budgets": {**sc.budgets, **budgets}})
+    try:
+        check_sizes(sc)
+    except BudgetExceededError as exc:
+        raise BudgetExceededError(f"{source}: {exc}") from None
     problems = _semantic_problems(sc)
     if problems:
         _raise(problems, source)
@@ -357,5 +391,6 @@ __all__ = [
     "ShapeSpec",
     "WorkspaceSpec",
     "build_workspace",
+    "check_sizes",
     "scenario_from_dict",
 ]

@@ -9,16 +9,16 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
 from ltlfleet.geometry import Box, Point, Polygon, Shape
+from ltlfleet.world._strict import StrictModel
 
 Atom = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 XY = tuple[float, float]
 
 
-class _Frozen(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+_Frozen = StrictModel  # frozen, extra keys refused, numbers finite and in range
 
 
 class GridSpec(_Frozen):
@@ -117,7 +117,7 @@ class RandomWalkMotion(_Frozen):
     start: XY
     speed_mps: float = Field(gt=0)
     turn_rate_radps: float = Field(0.5, ge=0, description="std of the heading change rate")
-    seed: int | None = Field(None, description="default: derived from the scenario seed")
+    seed: int | None = Field(None, ge=0, description="default: derived from the scenario seed")
     area: tuple[float, float, float, float] | None = None
 
 

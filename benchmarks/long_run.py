@@ -69,7 +69,15 @@ def long_run(duration_s: float, every_s: float) -> dict[str, Any]:
     first = min(r.time_s for r in human.entries)
     loops = math.ceil((duration_s - first) / period)
     last = round(period / sc.dt_s)
+    driven = res.trace.human_driven
+    collisions = [
+        {"time_s": e.time_s, "robot": e.robot, "detail": e.detail,
+         "human_driven": bool(driven[min(round(e.time_s / sc.dt_s), len(driven) - 1),
+                                     [r.name for r in sc.robots].index(e.robot)])}
+        for e in res.events if e.kind == "collision"
+    ]  # fmt: skip
     checks = {
+        "report_counts_every_collision": report["totals"]["collisions"] == res.collisions,
         "collisions_zero": report["totals"]["collisions"] == 0,
         "all_satisfied": bool(report["totals"]["all_satisfied"]),
         "trace_length_ok": len(res.trace.times_s) == round(duration_s / sc.dt_s) + 1,
@@ -90,6 +98,8 @@ def long_run(duration_s: float, every_s: float) -> dict[str, Any]:
         "handbacks": kinds.count("handback"),
         "suffix_cycles": {r["name"]: r["suffix_cycles"] for r in report["robots"]},
         "collisions": report["totals"]["collisions"],
+        "collision_events": collisions,
+        "events": len(res.events),
         "checks": checks,
     }
 
@@ -109,6 +119,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"peak RSS {out['peak_rss_mib']:.1f} MiB; takeovers {out['takeovers']}, "
           f"handbacks {out['handbacks']}, collisions {out['collisions']}, "
           f"suffix cycles {out['suffix_cycles']}")
+    for c in out["collision_events"]:
+        print(f"  collision at {c['time_s']:.1f} s: {c['robot']} {c['detail']}"
+              f"{' (human-driven)' if c['human_driven'] else ''}")
     for name, ok in out["checks"].items():
         print(f"  {name}: {'ok' if ok else 'FAILED'}")
     if args.json is not None:

@@ -7,7 +7,9 @@ the person holds it; after the handback every robot still visits both regions of
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -15,7 +17,6 @@ import pytest
 from ltlfleet.geometry import Point, distance_point_shape
 from ltlfleet.io.scenario import load_scenario
 from ltlfleet.runtime.runner import RunResult
-from ltlfleet.runtime.setup import run_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 EXP3 = ROOT / "examples" / "paper" / "exp3_human_in_the_loop.yaml"
@@ -33,9 +34,22 @@ def _regions_after(res: RunResult, robot: int, t0_s: float) -> set[str]:
     return out
 
 
-def _check(path: Path, duration_s: float) -> RunResult:
-    sc = load_scenario(path)
-    res = run_scenario(sc, duration_s=duration_s)
+def goal_atoms(task: str, atoms: set[str]) -> set[str]:
+    """The atoms of ``task`` that it never negates (its goals): ``!R1`` does not negate R16.
+
+    >>> sorted(goal_atoms("[]<> R1 && []<> R16 && [] !R1", {"R1", "R16"}))
+    ['R16']
+    """
+    return {a for a in atoms if not re.search(rf"!\s*{re.escape(a)}(?![A-Za-z0-9_])", task)}
+
+
+def test_goal_filter_matches_whole_atoms() -> None:
+    assert goal_atoms("[]<> R1 && [] !R16", {"R1", "R16"}) == {"R1"}
+    assert goal_atoms("[]<> R16 && [] ! R1", {"R1", "R16"}) == {"R16"}
+
+
+def _check(run: Any) -> RunResult:
+    sc, res = run.scenario, run.result
     assert res.collisions == 0
     assert all(s.trap_entries == 0 and s.collisions == 0 for s in res.stats)
     driven = res.trace.human_driven
@@ -51,7 +65,7 @@ def _check(path: Path, duration_s: float) -> RunResult:
         atoms = sc.task_formula(j).atoms()
         # the tasks say G F a & G F b (plus safety): a suffix cycle visits both
         assert atoms & {"R8", "R20", "R22", "R28", "R10", "R11"}
-        goals = {a for a in atoms if not spec.task.count(f"!{a}")}
+        goals = goal_atoms(spec.task, set(atoms))
         assert goals <= _regions_after(res, j, handback), spec.name
     return res
 
@@ -68,13 +82,14 @@ def test_exp3_leaves_time_for_suffix_cycles_after_the_handback() -> None:
 
 
 @pytest.mark.slow
-def test_exp3_is_safe_and_every_task_goes_on_after_the_takeover() -> None:
-    _check(EXP3, load_scenario(EXP3).duration_s)  # the file as `ltlfleet run` runs it
+def test_exp3_is_safe_and_every_task_goes_on_after_the_takeover(paper_runs: Any) -> None:
+    _check(paper_runs("exp3"))  # the file as `ltlfleet run` runs it (shared with the docs test)
 
 
 @pytest.mark.slow
-def test_exp3_trap_variant_never_enters_the_forbidden_cell() -> None:
-    res = _check(TRAP_VARIANT, 200.0)
+def test_exp3_trap_variant_never_enters_the_forbidden_cell(paper_runs: Any) -> None:
+    assert load_scenario(TRAP_VARIANT).duration_s == 200.0
+    res = _check(paper_runs("exp3_trap"))
     r16 = res.model.workspace.regions[res.model.workspace.index_of("R16")].shape
     names = [r.name for r in res.model.robots]
     xy = res.trace.robots[:, names.index("rosie1"), :2]

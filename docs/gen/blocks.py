@@ -16,7 +16,9 @@ import numpy as np
 from paper_runs import ROOT, PaperRun, PaperRuns
 
 Runs = Callable[[str], PaperRun]
-_BLOCK = re.compile(r"(<!-- gen:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /gen:(?P=name) -->)", re.S)
+_BLOCK = re.compile(
+    r"(<!-- gen:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /gen:(?P=name) -->)", re.S
+)
 
 
 def _events(run: PaperRun, kind: str) -> list[str]:

@@ -14,7 +14,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from blocks import BLOCKS, blocks_in, docs, generate, rewrite  # noqa: E402
+from blocks import blocks_in, docs, generate, rewrite
 
 
 def main(argv: list[str] | None = None) -> int:

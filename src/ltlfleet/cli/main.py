@@ -26,6 +26,7 @@ COMMANDS: tuple[str, ...] = (
     "demo",
     "agent",
     "sim",
+    "eval",
 )
 
 

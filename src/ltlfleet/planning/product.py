@@ -232,7 +232,9 @@ def exclusive_regions(ts: TransitionSystem) -> tuple[str, ...]:
     return tuple(n for i, n in enumerate(ts.names) if where.get(n) == [i])
 
 
-def compile_task(ts: TransitionSystem, nba: Buchi, *, budgets: Budgets = DEFAULT_BUDGETS) -> Task:
+def compile_task(
+    ts: TransitionSystem, nba: Buchi, *, budgets: Budgets = DEFAULT_BUDGETS, what: str = ""
+) -> Task:
     """Build the product of ``ts`` and ``nba`` once, with its potentials.
 
     Each region's label is read against the guards once (no letter is enumerated); a
@@ -242,7 +244,7 @@ def compile_task(ts: TransitionSystem, nba: Buchi, *, budgets: Budgets = DEFAULT
         budgets,
         "product_states",
         ts.num_regions * nba.num_states,
-        what=f"product of {ts.num_regions} regions and {nba.num_states} Büchi states",
+        what=what or f"product of {ts.num_regions} regions and {nba.num_states} Büchi states",
     )
     mask_id, succ, graph = build_product(ts, nba)
     return _analyse(ts, nba, mask_id, succ, graph)

@@ -251,7 +251,7 @@ class RosSim:
             t = float(times[k])
             rxy, pxy = world.robot_xy(), world.person_xy()
             geo = step_geometry(rxy, model.robot_radii, pxy, model.person_radii, obstacles)
-            events += metrics.observe(t, geo)
+            events += metrics.observe(t, geo, world)
             robots_tr[k, :, 0:2] = rxy
             robots_tr[k, :, 2] = [r.pose.theta_rad for r in world.robots]
             if p:

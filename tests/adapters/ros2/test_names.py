@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import given
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ltlfleet.adapters.ros2 import seam
@@ -22,8 +22,11 @@ from ltlfleet.geometry import Pose
 SRC = Path(__file__).resolve().parents[3] / "src" / "ltlfleet"
 coord = st.floats(-50, 50, allow_nan=False)
 angle = st.floats(-math.pi, math.pi, allow_nan=False)
+# a shared, loaded machine must not fail a law on generation speed
+quiet = settings(suppress_health_check=[HealthCheck.too_slow], deadline=None)
 
 
+@quiet
 @given(coord, coord, angle, coord, coord, angle)
 def test_frame_round_trip(x: float, y: float, yaw: float, px: float, py: float,
                           th: float) -> None:  # fmt: skip
@@ -33,6 +36,7 @@ def test_frame_round_trip(x: float, y: float, yaw: float, px: float, py: float,
     assert math.cos(back.theta_rad - th) == pytest.approx(1.0, abs=1e-9)
 
 
+@quiet
 @given(coord, coord, angle, coord, coord)
 def test_frame_keeps_distances(x: float, y: float, yaw: float, px: float, py: float) -> None:
     f = Frame(x, y, yaw)
@@ -42,12 +46,14 @@ def test_frame_keeps_distances(x: float, y: float, yaw: float, px: float, py: fl
     assert (a.x_m, a.y_m) == pytest.approx((x, y))
 
 
+@quiet
 @given(angle)
 def test_quaternion_yaw_round_trip(yaw: float) -> None:
     assert math.cos(yaw_from_quaternion(*quaternion_from_yaw(yaw)) - yaw) == pytest.approx(1.0)
     assert -math.pi < wrap_angle(yaw + 4 * math.pi) <= math.pi
 
 
+@quiet
 @given(st.floats(-1, 1), st.floats(-1, 1))
 def test_joy_round_trip_and_release(v: float, w: float) -> None:
     b, m = UnicycleParams(0.35, 0.7), JoyMapping()

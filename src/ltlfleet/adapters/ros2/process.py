@@ -53,7 +53,7 @@ def serve_agent(
         params = [api.Parameter("use_sim_time", value=True)] if sim_time else []
         node = api.Node(node_name(parts.ctx.name), context=ctx, parameter_overrides=params)
         agent = RosAgentNode(node, sc, parts, settings_from_node(node, parts.ctx.name))
-        executor = api.Executor(context=ctx)
+        executor = api.FastExecutor(context=ctx)
         executor.add_node(node)
         try:
             while ctx.ok():

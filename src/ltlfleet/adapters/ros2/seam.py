@@ -28,6 +28,7 @@ class RosApi:
     rclpy: Any
     Node: Any
     Executor: Any
+    FastExecutor: Any
     Time: Any
     Duration: Any
     Parameter: Any
@@ -67,8 +68,12 @@ def ros() -> RosApi:
         from visualization_msgs.msg import Marker, MarkerArray
     except ImportError as exc:  # also the RMW's missing shared library
         raise MissingExtraError(f"ROS 2 ({exc.name or exc})", "ros") from None
+    try:  # the C++ events executor: far less Python work per callback than spin_once
+        from rclpy.experimental import EventsExecutor as fast
+    except ImportError:
+        fast = SingleThreadedExecutor
     return RosApi(
-        rclpy, Node, SingleThreadedExecutor, Time, Duration, Parameter,
+        rclpy, Node, SingleThreadedExecutor, fast, Time, Duration, Parameter,
         lambda: RosClock(clock_type=ClockType.STEADY_TIME), rclpy.qos, Odometry,
         Path, PoseStamped, PoseArray, Pose, Twist, Joy, String, Clock, Marker, MarkerArray,
     )  # fmt: skip

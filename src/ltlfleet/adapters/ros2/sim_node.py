@@ -110,7 +110,7 @@ class RosSim:
                 api.Twist, t.cmd_vel, lambda m, n=n: self._on_cmd(n, m), qos(QOS["cmd_vel"])))
             node.create_subscription(api.String, t.status, lambda m, n=n: self._on_status(n, m),
                                      qos(QOS["status"]))  # fmt: skip
-        self.executor = api.Executor(context=node.context)
+        self.executor = api.FastExecutor(context=node.context)
         self.executor.add_node(node)
 
     def _on_cmd(self, robot: str, msg: Any) -> None:

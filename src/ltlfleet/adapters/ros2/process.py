@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ltlfleet.adapters.ros2.agent_node import RosAgentNode, settings_from_node
+from ltlfleet.adapters.ros2.seam import executor as make_executor
 from ltlfleet.adapters.ros2.seam import ros
 from ltlfleet.adapters.ros2.sim_node import RosSim, SimSettings
 from ltlfleet.runtime.runner import RunResult
@@ -53,7 +54,7 @@ def serve_agent(
         params = [api.Parameter("use_sim_time", value=True)] if sim_time else []
         node = api.Node(node_name(parts.ctx.name), context=ctx, parameter_overrides=params)
         agent = RosAgentNode(node, sc, parts, settings_from_node(node, parts.ctx.name))
-        executor = api.FastExecutor(context=ctx)
+        executor = make_executor(ctx)
         executor.add_node(node)
         try:
             while ctx.ok():

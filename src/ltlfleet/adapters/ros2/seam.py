@@ -10,7 +10,9 @@ rclpy profiles.
 
 from __future__ import annotations
 
+import io
 import os
+import sys
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
@@ -18,7 +20,7 @@ from typing import Any
 from ltlfleet.adapters.ros2.names import QosSpec
 from ltlfleet.errors import MissingExtraError
 
-__all__ = ["RosApi", "default_localhost", "qos", "ros"]
+__all__ = ["RosApi", "default_localhost", "executor", "qos", "ros"]
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -100,3 +102,24 @@ def default_localhost(env: dict[str, str] | None = None) -> dict[str, str]:
     out = dict(os.environ if env is None else env)
     out.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     return out
+
+
+def executor(context: Any) -> Any:
+    """The executor the nodes spin: rclpy's C++ EventsExecutor where it can start.
+
+    It turns on ``faulthandler`` on ``sys.stderr``, which needs a real file; under a
+    captured stderr (pytest, a GUI) it gets the process's original one for that call.
+    Falls back to the Python SingleThreadedExecutor.
+    """
+    api = ros()
+    saved = sys.stderr
+    try:
+        try:
+            saved.fileno()
+        except (AttributeError, OSError, ValueError, io.UnsupportedOperation):
+            sys.stderr = sys.__stderr__
+        return api.FastExecutor(context=context)
+    except (OSError, ValueError, io.UnsupportedOperation):
+        return api.Executor(context=context)
+    finally:
+        sys.stderr = saved

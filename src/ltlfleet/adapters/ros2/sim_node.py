@@ -33,7 +33,7 @@ import numpy as np
 
 from ltlfleet.adapters.ros2.convert import set_pose, time_msg, twist_command
 from ltlfleet.adapters.ros2.names import CLOCK_TOPIC, PEOPLE_TOPIC, QOS, JoyMapping, agent_topics
-from ltlfleet.adapters.ros2.seam import qos, ros
+from ltlfleet.adapters.ros2.seam import executor, qos, ros
 from ltlfleet.dynamics import Command, saturate
 from ltlfleet.errors import LtlfleetError
 from ltlfleet.geometry import Point
@@ -110,7 +110,7 @@ class RosSim:
                 api.Twist, t.cmd_vel, lambda m, n=n: self._on_cmd(n, m), qos(QOS["cmd_vel"])))
             node.create_subscription(api.String, t.status, lambda m, n=n: self._on_status(n, m),
                                      qos(QOS["status"]))  # fmt: skip
-        self.executor = api.FastExecutor(context=node.context)
+        self.executor = executor(node.context)
         self.executor.add_node(node)
 
     def _on_cmd(self, robot: str, msg: Any) -> None:

@@ -215,6 +215,30 @@ def random_word(rng: random.Random, atoms: Sequence[str]) -> tuple[list[Letter],
     return [letter() for _ in range(rng.randint(0, 4))], [letter() for _ in range(rng.randint(1, 4))]
 
 
+def check_exclusive(
+    f: Formula, group: Sequence[str], *, words: int = 20, seed: int = 0
+) -> Failure | None:
+    """``translate(f, exclusive=[group])`` against the lasso evaluator on words where at
+    most one atom of ``group`` holds at a time."""
+    nba = translate(f, exclusive=[list(group)])
+    rng = random.Random(seed)
+    atoms = sorted(f.atoms() | set(group))
+    for _ in range(words):
+        prefix, loop = random_word(rng, atoms)
+        prefix, loop = [_one_of(rng, x, group) for x in prefix], [_one_of(rng, x, group) for x in loop]
+        if accepts(nba, prefix, loop) != holds(f, prefix, loop):
+            word = f"{[sorted(x) for x in prefix]} cycle {[sorted(x) for x in loop]}"
+            return Failure(f, f"exclusive {list(group)}: wrong on {word}")
+    return None
+
+
+def _one_of(rng: random.Random, letter: Letter, group: Sequence[str]) -> Letter:
+    """``letter`` with at most one atom of ``group`` kept."""
+    inside = sorted(letter.intersection(group))
+    keep = {rng.choice(inside)} if inside and rng.random() < 0.8 else set()
+    return frozenset((letter - set(group)) | keep)
+
+
 def check(f: Formula, *, words: int = 20, seed: int = 0) -> Failure | None:
     """Cross-check the translations of ``f``; None when all agree (see the module doc)."""
     nf = Not(f)

@@ -21,7 +21,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from support.crosscheck import check, formula_stream, shrink  # noqa: E402
+from support.crosscheck import check, formula_stream, shrink
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -50,7 +50,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"COUNTEREXAMPLE #{i}: {small}  ({reason})", flush=True)
         if checked % 500 == 0:
             elapsed = time.perf_counter() - start
-            print(f"{checked} checked, {len(failures)} counterexamples, {elapsed:.0f} s", flush=True)
+            print(
+                f"{checked} checked, {len(failures)} counterexamples, {elapsed:.0f} s", flush=True
+            )
         if args.max_seconds and time.perf_counter() - start > args.max_seconds:
             break
     elapsed = time.perf_counter() - start

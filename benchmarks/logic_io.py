@@ -1,4 +1,4 @@
-"""Benchmark: LTL syntax and automaton I/O over benchmarks/data/bench.ltl (a copy of ../shared/ltl/bench.ltl).
+"""Benchmark: LTL syntax and automaton I/O over benchmarks/data/bench.ltl.
 
 For every formula: parse, print (Spot syntax), NNF, simplify (first call; the
 simplifier memoises, so later calls on the same formula are free), and, for the

@@ -1,4 +1,4 @@
-"""Benchmark: LTL -> state-based Büchi translation over benchmarks/data/bench.ltl (a copy of ../shared/ltl/bench.ltl).
+"""Benchmark: LTL -> state-based Büchi translation over benchmarks/data/bench.ltl.
 
 Translates every formula in-process, several times each (the reported time is
 the median of the repeats), and prints one row per family (the ``# [name]``

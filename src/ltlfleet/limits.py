@@ -34,7 +34,7 @@ class Budgets:
     """Upper bounds on the sizes of work; each field is a count (documented in docs/limits.md)."""
 
     automaton_states: int = 100_000  # states of a translated (generalized) Büchi automaton
-    alphabet_letters: int = 65_536  # letters the translator enumerates (2**atoms, fewer if exclusive)
+    alphabet_letters: int = 65_536  # letters one translation enumerates (fewer if exclusive)
     product_states: int = 5_000_000  # reachable states of a product automaton
     grid_cells: int = 1_000_000  # cells of a grid workspace (rows * cols)
     tree_samples: int = 100_000  # samples of one local sampling tree (Algorithm 1)

@@ -93,6 +93,8 @@ def test_shrink_finds_a_minimal_subformula() -> None:
 def test_generator_is_seeded_and_uses_every_operator() -> None:
     assert [str(f) for f in formula_stream(7, 20)] == [str(f) for f in formula_stream(7, 20)]
     rng = random.Random(3)
-    ops = {g.op for _ in range(300) for g in random_formula(rng, ["p0", "p1", "p2"], 20).subformulas()}
+    ops = {
+        g.op for _ in range(300) for g in random_formula(rng, ["p0", "p1", "p2"], 20).subformulas()
+    }
     assert {o.name for o in ops} >= {"NOT", "X", "F", "G", "AND", "OR", "U", "R", "W", "M"}
     assert max(f.size() for f in FORMULAS) <= 30

@@ -212,7 +212,9 @@ def random_word(rng: random.Random, atoms: Sequence[str]) -> tuple[list[Letter],
     def letter() -> Letter:
         return frozenset(a for a in atoms if rng.random() < 0.5)
 
-    return [letter() for _ in range(rng.randint(0, 4))], [letter() for _ in range(rng.randint(1, 4))]
+    return [letter() for _ in range(rng.randint(0, 4))], [
+        letter() for _ in range(rng.randint(1, 4))
+    ]
 
 
 def check_exclusive(
@@ -225,7 +227,10 @@ def check_exclusive(
     atoms = sorted(f.atoms() | set(group))
     for _ in range(words):
         prefix, loop = random_word(rng, atoms)
-        prefix, loop = [_one_of(rng, x, group) for x in prefix], [_one_of(rng, x, group) for x in loop]
+        prefix, loop = (
+            [_one_of(rng, x, group) for x in prefix],
+            [_one_of(rng, x, group) for x in loop],
+        )
         if accepts(nba, prefix, loop) != holds(f, prefix, loop):
             word = f"{[sorted(x) for x in prefix]} cycle {[sorted(x) for x in loop]}"
             return Failure(f, f"exclusive {list(group)}: wrong on {word}")
@@ -291,7 +296,7 @@ def _candidates(f: Formula) -> list[Formula]:
             out.append(_rebuild(f, f.children[:i] + f.children[i + 1 :]))
     for i, c in enumerate(f.children):
         for smaller in _candidates(c):
-            out.append(_rebuild(f, f.children[:i] + (smaller,) + f.children[i + 1 :]))
+            out.append(_rebuild(f, (*f.children[:i], smaller, *f.children[i + 1:])))
     return out
 
 

@@ -12,8 +12,9 @@ skipped) is translated in one process and the automata are printed one after the
 other in input order (HOA: each ending in ``--END--``; DOT: one digraph each; JSON:
 one array holding an object per formula). A line that fails is reported on stderr
 with its line number and column, the others are still translated, and the exit
-status is 2 at the end (4 if a formula exceeded a budget, see ``--budget``). With ``-o FILE`` the output is written to a temporary file
-in the same directory and renamed into place, so an error never leaves a
+status is 2 at the end (4 if a formula exceeded a budget, see ``--budget``). With
+``-o FILE`` the output is written to a temporary file in the same directory and
+renamed into place, so an error never leaves a
 half-written file.
 """
 

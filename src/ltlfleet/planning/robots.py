@@ -40,7 +40,9 @@ def compile_robot_tasks(scenario: Scenario) -> tuple[Task, ...]:
         if robot.task not in by_text:
             # region names are mutually exclusive atoms (one region at a time)
             nba = translate(scenario.task_formula(i), exclusive=[exclusive_regions(ts)])
-            by_text[robot.task] = compile_task(ts, nba)
+            by_text[robot.task] = compile_task(
+                ts, nba, budgets=scenario.limits(), what=f"product of robot {robot.name}"
+            )
         out.append(by_text[robot.task])
     return tuple(out)
 

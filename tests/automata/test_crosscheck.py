@@ -26,7 +26,9 @@ from support.lasso import accepts
 
 SEED = 20261213
 COUNT, CHUNK = 500, 50
-FORMULAS = formula_stream(SEED, COUNT)
+#: Tree sizes up to 25 here (the benchmark draws up to 30): the few formulas of size
+#: 26-30 whose automata have hundreds of states would triple the suite's time.
+FORMULAS = formula_stream(SEED, COUNT, max_size=25)
 
 
 @pytest.mark.parametrize("start", range(0, COUNT, CHUNK))
@@ -97,4 +99,5 @@ def test_generator_is_seeded_and_uses_every_operator() -> None:
         g.op for _ in range(300) for g in random_formula(rng, ["p0", "p1", "p2"], 20).subformulas()
     }
     assert {o.name for o in ops} >= {"NOT", "X", "F", "G", "AND", "OR", "U", "R", "W", "M"}
-    assert max(f.size() for f in FORMULAS) <= 30
+    assert max(f.size() for f in FORMULAS) <= 25
+    assert max(f.size() for f in formula_stream(1, 300)) <= 30

@@ -47,8 +47,19 @@ def _gf_literals(f: Formula) -> list[tuple[str, bool]] | None:
     return out
 
 
-def gf_conjunction(f: Formula, exclusive: tuple[tuple[str, ...], ...] = ()) -> Buchi | None:
-    """The counter automaton of ``f`` if it is a conjunction of G F literals, else None.
+#: Below this many conjuncts the tableau builds the same number of states quickly, and
+#: its automaton (and so every plan computed from it) is kept as it was.
+MIN_CONJUNCTS = 11
+
+
+def gf_conjunction(
+    f: Formula,
+    exclusive: tuple[tuple[str, ...], ...] = (),
+    *,
+    min_conjuncts: int = MIN_CONJUNCTS,
+) -> Buchi | None:
+    """The counter automaton of ``f`` if it is a conjunction of at least ``min_conjuncts``
+    G F literals, else None.
 
     With ``exclusive`` groups, at most one atom of a group holds at a time; the counter
     automaton is exact on those words too (they are a subset of all words), so the
@@ -56,7 +67,7 @@ def gf_conjunction(f: Formula, exclusive: tuple[tuple[str, ...], ...] = ()) -> B
     """
     del exclusive  # the construction is exact on every word
     lits = _gf_literals(f)
-    if lits is None:
+    if lits is None or len(lits) < min_conjuncts:
         return None
     lits.sort(key=lambda x: (_natural_key(x[0]), x[0]))
     atoms = tuple(a for a, _ in lits)

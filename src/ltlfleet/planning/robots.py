@@ -8,6 +8,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from ltlfleet.automata import Buchi
 from ltlfleet.automata.translate import translate
 from ltlfleet.planning.plan import Plan
 from ltlfleet.planning.product import Task, compile_task, exclusive_regions
@@ -31,6 +32,23 @@ class RobotPlan:
         return self.task.trap_regions(self.buchi)
 
 
+def robot_automaton(scenario: Scenario, robot: int) -> Buchi:
+    """The Büchi automaton of a robot's task, as planning and the runtime should build it.
+
+    The task is parsed with the scenario's declared atoms (regions and labels are atoms
+    even when they start with F, G or X), translated with the region names as one
+    exclusive group (a robot is in one region at a time, so the alphabet has
+    ``regions + 1`` letters for the region atoms, not ``2**regions``) and within the
+    scenario's budgets.
+    """
+    ts = scenario.transition_system()
+    return translate(
+        scenario.task_formula(robot),
+        exclusive=[exclusive_regions(ts)],
+        budgets=scenario.limits(),
+    )
+
+
 def compile_robot_tasks(scenario: Scenario) -> tuple[Task, ...]:
     """One compiled task per robot, in order (shared between identical task texts)."""
     ts = scenario.transition_system()
@@ -38,8 +56,7 @@ def compile_robot_tasks(scenario: Scenario) -> tuple[Task, ...]:
     out = []
     for i, robot in enumerate(scenario.robots):
         if robot.task not in by_text:
-            # region names are mutually exclusive atoms (one region at a time)
-            nba = translate(scenario.task_formula(i), exclusive=[exclusive_regions(ts)])
+            nba = robot_automaton(scenario, i)
             by_text[robot.task] = compile_task(
                 ts, nba, budgets=scenario.limits(), what=f"product of robot {robot.name}"
             )

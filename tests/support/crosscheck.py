@@ -44,7 +44,7 @@ from ltlfleet.logic import (
     Xor,
     ap,
 )
-from support.lasso import Letter, accepts, holds
+from support.lasso import Letter, _sccs, accepts, holds
 
 Build = Callable[[tuple[Formula, ...]], Formula]
 
@@ -143,7 +143,8 @@ def intersection_empty(a: Buchi, b: Buchi) -> bool:
                         seen.add(nxt)
                         stack.append(nxt)
         succ[node] = out
-    for scc in _sccs(succ):
+    starts = [(p, q) for p in a.initial for q in b.initial]
+    for scc in _sccs(starts, lambda node: succ[node]):
         if len(scc) == 1:
             (only,) = scc
             if only not in succ[only]:
@@ -151,48 +152,6 @@ def intersection_empty(a: Buchi, b: Buchi) -> bool:
         if any(p in a.accepting for p, _ in scc) and any(q in b.accepting for _, q in scc):
             return False
     return True
-
-
-def _sccs(succ: dict[tuple[int, int], list[tuple[int, int]]]) -> list[set[tuple[int, int]]]:
-    """Tarjan's SCCs of a finite graph, iteratively."""
-    index: dict[tuple[int, int], int] = {}
-    low: dict[tuple[int, int], int] = {}
-    on: set[tuple[int, int]] = set()
-    stack: list[tuple[int, int]] = []
-    out: list[set[tuple[int, int]]] = []
-    for root in succ:
-        if root in index:
-            continue
-        work = [(root, 0)]
-        index[root] = low[root] = len(index)
-        stack.append(root)
-        on.add(root)
-        while work:
-            v, i = work[-1]
-            if i < len(succ[v]):
-                work[-1] = (v, i + 1)
-                w = succ[v][i]
-                if w not in index:
-                    index[w] = low[w] = len(index)
-                    stack.append(w)
-                    on.add(w)
-                    work.append((w, 0))
-                elif w in on:
-                    low[v] = min(low[v], index[w])
-                continue
-            work.pop()
-            if work:
-                low[work[-1][0]] = min(low[work[-1][0]], low[v])
-            if low[v] == index[v]:
-                comp = set()
-                while True:
-                    w = stack.pop()
-                    on.discard(w)
-                    comp.add(w)
-                    if w == v:
-                        break
-                out.append(comp)
-    return out
 
 
 # -- the check --------------------------------------------------------------------------

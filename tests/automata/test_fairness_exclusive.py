@@ -59,7 +59,7 @@ def test_exclusive_letter_space_has_only_the_respecting_letters() -> None:
 def test_patrol_thirty_exclusive_regions() -> None:
     regions = [f"R{i}" for i in range(1, 37)]
     f = parse(" && ".join(f"[]<> R{i}" for i in range(1, 31)) + " && [] !R31")
-    with pytest.raises(BudgetExceededError, match="alphabet_letters.*--exclusive-ap"):
+    with pytest.raises(BudgetExceededError, match=r"alphabet_letters.*--exclusive-ap"):
         translate(f)
     nba = translate(f, exclusive=[regions])
     assert nba.num_states == 31

@@ -198,3 +198,33 @@ def test_output_into_a_missing_directory_is_a_clear_error(
     err = capsys.readouterr().err
     assert err.startswith(f"ltlfleet translate: error: cannot write {target}")
     assert "Traceback" not in err
+
+
+def test_spot_lexical_rule_on_the_command_line(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["translate", "GFp1 & F1"]) == 0
+    nba = parse_hoa(capsys.readouterr().out)
+    assert set(nba.atoms) == {"p1", "F1"}  # GFp1 is G F p1; F1 is an atom
+
+
+def test_exclusive_ap_groups(capsys: pytest.CaptureFixture[str]) -> None:
+    regions = ",".join(f"R{i}" for i in range(1, 21))
+    text = " & ".join(f"GF R{i}" for i in range(1, 20)) + " & G !R20"
+    assert main(["translate", text]) == 4  # 2**20 letters: over the alphabet budget
+    assert "alphabet_letters" in capsys.readouterr().err
+    assert main(["translate", "--exclusive-ap", regions, text]) == 0
+    nba = parse_hoa(capsys.readouterr().out)
+    assert nba.num_states == 20
+    tour = [frozenset({f"R{i}"}) for i in range(1, 20)]
+    assert accepts(nba, [], tour)
+    assert not accepts(nba, [frozenset({"R20"})], tour)
+
+
+def test_bad_exclusive_ap_and_budget_options(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["translate", "--exclusive-ap", "a", "F a"])
+    assert exc.value.code == 2
+    assert "two or more atom names" in capsys.readouterr().err
+    assert main(["translate", "--exclusive-ap", "a,b", "--exclusive-ap", "b,c", "F a"]) == 2
+    assert "in two groups" in capsys.readouterr().err
+    assert main(["translate", "--budget", "automaton_states=2", "F a & F b"]) == 4
+    assert "automaton_states" in capsys.readouterr().err

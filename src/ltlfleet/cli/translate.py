@@ -60,6 +60,7 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "--exclusive-ap",
         action="append",
+        type=_exclusive_group,
         default=[],
         metavar="A,B,C",
         help="atoms of which at most one holds at a time (repeatable, as in Spot); "
@@ -76,21 +77,25 @@ def register(subparsers: Any) -> None:
     p.set_defaults(func=run)
 
 
-def _exclusive_groups(options: list[str]) -> list[list[str]]:
-    """``["a,b", "c,d"]`` -> ``[["a", "b"], ["c", "d"]]``; a malformed group is an error."""
-    groups = []
-    for text in options:
-        names = [n.strip().strip('"') for n in text.split(",")]
-        if any(not n for n in names) or len(names) < 2:
-            raise LtlfleetError(
-                f"--exclusive-ap {text!r}: expected two or more atom names separated by commas"
-            )
-        groups.append(names)
+def _exclusive_group(text: str) -> list[str]:
+    """``"a,b,c"`` -> ``["a", "b", "c"]`` (argparse type: a malformed group is exit 2)."""
+    names = [n.strip().strip('"') for n in text.split(",")]
+    if any(not n for n in names) or len(names) < 2:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected two or more atom names separated by commas"
+        )
+    return names
+
+
+def _exclusive_groups(groups: list[list[str]]) -> list[list[str]]:
+    """The groups, refused (exit 2) when an atom is in two of them."""
     seen: set[str] = set()
     for g in groups:
         twice = seen.intersection(g)
         if twice:
-            raise LtlfleetError(f"--exclusive-ap: atom {sorted(twice)[0]!r} is in two groups")
+            err = LtlfleetError(f"--exclusive-ap: atom {sorted(twice)[0]!r} is in two groups")
+            err.exit_status = 2  # a bad option
+            raise err
         seen.update(g)
     return groups
 

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ltlfleet.planning import Task
 from ltlfleet.runtime.agent import TimedEvent
 from ltlfleet.sim.collisions import StepGeometry
 from ltlfleet.sim.world import SimModel, StepOutcome, WorldState
@@ -82,6 +83,10 @@ class MetricsAccumulator:
         self._prev_rr = np.zeros((n, n), dtype=bool)
         self._prev_rp = np.zeros((n, p), dtype=bool)
         self._prev_ro = np.zeros(n, dtype=bool)
+
+    def retask(self, tasks: Sequence[Task]) -> None:
+        """Judge later region entries by these tasks (a task changed or a cell was blocked)."""
+        self._tasks = list(tasks)
 
     def observe(self, time_s: float, geo: StepGeometry) -> list[TimedEvent]:
         """Fold in one tick's distances; return collision events for new contacts."""

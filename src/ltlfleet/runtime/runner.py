@@ -30,6 +30,7 @@ from ltlfleet.runtime.agent import Agent, TimedEvent
 from ltlfleet.runtime.bus import Bus, InProcessBus
 from ltlfleet.runtime.metrics import MetricsAccumulator, RobotStats
 from ltlfleet.runtime.strategies import AgentContext, HumanInputSource, HumanView, Strategy
+from ltlfleet.runtime.tick_hook import TickHook, TickState
 from ltlfleet.sim.collisions import obstacle_field, step_geometry
 from ltlfleet.sim.sensing import detections_for_all
 from ltlfleet.sim.world import SimModel, WorldState, initial_world, step_world
@@ -93,8 +94,13 @@ def run(
     bus: Bus | None = None,
     on_tick: Callable[[float], None] | None = None,
     initial_events: Sequence[TimedEvent] = (),
+    before_tick: TickHook | None = None,
 ) -> RunResult:
-    """Simulate ``duration_s`` seconds; ``strategies[i]`` drives robot ``i``."""
+    """Simulate ``duration_s`` seconds; ``strategies[i]`` drives robot ``i``.
+
+    ``before_tick`` (:mod:`ltlfleet.runtime.tick_hook`) is called at the start of every
+    tick, the final one included; it may pace the run and change the model and world.
+    """
     n = len(model.robots)
     if not (len(contexts) == len(plans) == len(strategies) == n):
         raise ValueError("one context, plan and strategy per robot")
@@ -123,6 +129,12 @@ def run(
     sensing = np.array([r.sensing_radius_m for r in model.robots], dtype=np.float64)
     for k in range(steps + 1):
         t = float(times[k])
+        if before_tick is not None:
+            changed = before_tick(TickState(t, k, k == steps, model, world, agents, events))
+            if changed is not None:
+                model, world = changed
+                obstacles = obstacle_field(model.workspace)
+                metrics.retask([r.task for r in model.robots])
         rxy = world.robot_xy()
         pxy = world.person_xy()
         geo = step_geometry(rxy, model.robot_radii, pxy, model.person_radii, obstacles)

@@ -29,6 +29,7 @@ from ltlfleet.planning import Plan, Task, compile_task, optimal_plan
 from ltlfleet.runtime.agent import TimedEvent
 from ltlfleet.runtime.bus import Bus
 from ltlfleet.runtime.runner import RunResult, run
+from ltlfleet.runtime.tick_hook import TickHook
 from ltlfleet.runtime.strategies import (
     AgentContext,
     HumanInputSource,
@@ -199,6 +200,7 @@ def run_scenario(
     bus: Bus | None = None,
     on_tick: Callable[[float], None] | None = None,
     prepared: Prepared | None = None,
+    before_tick: TickHook | None = None,
 ) -> RunResult:
     """Run a scenario in-process; overrides default to the scenario's values."""
     prep = prepared or prepare(sc, strategy=strategy, scenario_dir=scenario_dir, seed=seed)
@@ -220,4 +222,5 @@ def run_scenario(
         bus=bus,
         on_tick=on_tick,
         initial_events=prep.notes,
+        before_tick=before_tick,
     )

@@ -1,0 +1,134 @@
+"""Changes at run time: a robot's new task, a newly discovered static obstacle.
+
+The one place where a running robot is given a new task (:func:`change_task`: the live
+web view uses it, and so will the ROS 2 bridge) or learns that cells are blocked
+(:func:`set_blocked`). Both replan from the robot's current region and install the new
+plan in its :class:`~ltlfleet.runtime.agent.Agent`; both validate first and change
+nothing when the change cannot be made (a formula that does not parse, a task with no
+accepting run from here), so the robot keeps its task.
+
+The simulator's ground truth (regions, Büchi sets, trap entries, collision checks) must
+follow: :func:`synced_model` gives the :class:`~ltlfleet.sim.world.SimModel` and
+:class:`~ltlfleet.sim.world.WorldState` that match the agents, to be returned from the
+runner's ``before_tick`` hook (:mod:`ltlfleet.runtime.tick_hook`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import replace
+from typing import Any
+
+from ltlfleet.automata.translate import translate
+from ltlfleet.control.nominal import start_progress
+from ltlfleet.geometry import Pose
+from ltlfleet.logic import parse
+from ltlfleet.planning import Plan, Task, compile_task, optimal_plan
+from ltlfleet.planning.product import with_obstacles
+from ltlfleet.runtime.agent import Agent
+from ltlfleet.runtime.strategies.mixed_initiative import MicMemory, MixedInitiative
+from ltlfleet.sim.world import SimModel, WorldState
+from ltlfleet.world import TransitionSystem, Workspace
+
+__all__ = ["change_task", "compile_ltl", "install_plan", "set_blocked", "synced_model"]
+
+
+def compile_ltl(ts: TransitionSystem, ltl: str) -> Task:
+    """Parse, translate and compile ``ltl`` on ``ts``; LtlSyntaxError (with its column)."""
+    return compile_task(ts, translate(parse(ltl)))
+
+
+def _fresh_memory(agent: Agent) -> Any:
+    """The strategy's memory for a new plan: the inner strategy starts afresh; a takeover
+    in progress (the mixed-initiative wrapper's clock) carries on."""
+    strat, mem = agent.strategy, agent.memory
+    if isinstance(strat, MixedInitiative) and isinstance(mem, MicMemory):
+        return replace(mem, inner=strat.inner.initial_memory())
+    return strat.initial_memory()
+
+
+def install_plan(agent: Agent, task: Task, buchi: frozenset[int], plan: Plan, **ctx: Any) -> None:
+    """Make ``agent`` follow ``plan`` for ``task`` from its current region and ``buchi``.
+
+    ``ctx`` replaces other fields of its context (``workspace``, ``ts``). Counts a replan.
+    """
+    agent.ctx = replace(agent.ctx, task=task, **ctx)
+    agent.buchi = buchi
+    agent.laps_done += agent.progress.laps
+    agent.plan = plan
+    here = agent.region if agent.region is not None else plan.start
+    agent.progress = start_progress(plan, here)
+    agent.memory = _fresh_memory(agent)
+    agent.replans += 1
+
+
+def _region(agent: Agent, pose: Pose | None) -> int:
+    if pose is not None:
+        # The agent tracks its region when it steps, so between ticks it may be one tick
+        # behind the world; catch up first so agent and simulator agree on region and set.
+        agent._track(pose)
+    if agent.region is None:
+        raise ValueError(f"robot {agent.ctx.name} is outside every region")
+    return agent.region
+
+
+def change_task(agent: Agent, ltl: str, *, pose: Pose | None = None) -> Plan:
+    """Change a robot's task at run time: replan from its current region with the new automaton.
+
+    The new automaton starts afresh in the robot's current region (its Büchi set is the
+    initial set after reading that region's label); the workspace, with any cells blocked
+    so far, stays. Raises LtlSyntaxError (with the column) for a formula that does not
+    parse and InfeasibleTaskError (with the reason) when it has no accepting run from
+    here; the agent is unchanged then. ``pose``: the robot's pose now, if it moved since
+    the agent last stepped. Returns the new plan.
+    """
+    region = _region(agent, pose)
+    task = compile_ltl(agent.ctx.ts, ltl)
+    buchi = task.initial_buchi(region)
+    plan = optimal_plan(task, region, buchi, gamma=agent.ctx.gamma, robot=agent.ctx.name)
+    install_plan(agent, task, buchi, plan)
+    return plan
+
+
+def set_blocked(
+    agent: Agent,
+    base_ws: Workspace,
+    base_task: Task,
+    blocked: frozenset[int],
+    *,
+    pose: Pose | None = None,
+) -> Plan:
+    """Make ``blocked`` (region indices) the cells blocked at run time, beyond the static ones.
+
+    ``base_ws`` and ``base_task`` are the robot's workspace and task without run-time
+    blocks (unblocking a cell is setting a smaller set). The robot keeps its Büchi set
+    and replans from its current region; raises InfeasibleTaskError (the agent unchanged)
+    when no accepting run avoids the blocked cells, ValueError when the robot is in a
+    newly blocked cell. Returns the new plan.
+    """
+    region = _region(agent, pose)
+    if region in blocked - base_ws.blocked:
+        raise ValueError(f"robot {agent.ctx.name} is in {base_ws.regions[region].name}")
+    ws = Workspace(
+        base_ws.regions, base_ws.obstacles, base_ws.bounds, base_ws.blocked | blocked, base_ws.grid
+    )
+    task = with_obstacles(base_task, blocked)
+    plan = optimal_plan(task, region, agent.buchi, gamma=agent.ctx.gamma, robot=agent.ctx.name)
+    install_plan(agent, task, agent.buchi, plan, workspace=ws, ts=task.ts)
+    return plan
+
+
+def synced_model(
+    model: SimModel, world: WorldState, agents: Sequence[Agent]
+) -> tuple[SimModel, WorldState]:
+    """The simulator's model and world with the agents' tasks, Büchi sets and workspace."""
+    robots = tuple(
+        rm if rm.task is a.ctx.task else replace(rm, task=a.ctx.task)
+        for rm, a in zip(model.robots, agents, strict=True)
+    )
+    states = tuple(
+        rs if rs.buchi == a.buchi else replace(rs, buchi=a.buchi)
+        for rs, a in zip(world.robots, agents, strict=True)
+    )
+    ws = agents[0].ctx.workspace if agents else model.workspace
+    return replace(model, workspace=ws, robots=robots), replace(world, robots=states)

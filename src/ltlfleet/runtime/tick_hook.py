@@ -1,0 +1,46 @@
+"""The runner's per-tick hook: what an outside controller (a live view, a bridge) sees and may change.
+
+:func:`ltlfleet.runtime.runner.run` calls ``before_tick(state)`` at the start of every
+tick, before sensing, with a :class:`TickState`. The hook may
+
+* take its time (pause, pace the run at real time): the simulation waits for it;
+* change the agents through :mod:`ltlfleet.runtime.run_changes` (a new task, a newly
+  blocked cell) and feed human input sources;
+* return a new ``(model, world)`` pair -- a workspace with more blocked regions, robots
+  with new tasks, their Büchi sets reset -- which the runner uses from this tick on
+  (collision checks included); or None to change nothing.
+
+The hook runs in the simulation's thread, between ticks, so whatever it changes takes
+effect at a well-defined tick: a run is replayed exactly by applying the same changes
+at the same ticks.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from ltlfleet.runtime.agent import Agent, TimedEvent
+from ltlfleet.sim.world import SimModel, WorldState
+
+__all__ = ["TickHook", "TickState"]
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class TickState:
+    """The run at the start of tick ``step`` (time ``time_s``); ``last``: the final state.
+
+    ``agents`` are the live agent objects (in robot order); ``events`` every event so far,
+    oldest first (the runner's own list: read it, do not change it).
+    """
+
+    time_s: float
+    step: int
+    last: bool
+    model: SimModel
+    world: WorldState
+    agents: Sequence[Agent]
+    events: Sequence[TimedEvent]
+
+
+TickHook = Callable[[TickState], "tuple[SimModel, WorldState] | None"]

@@ -51,6 +51,9 @@ def register(subparsers: Any) -> None:
     from ltlfleet.cli.sim import add_distributed_arguments  # distributed runtime (H8)
 
     add_distributed_arguments(p)
+    from ltlfleet.cli._live import add_live_arguments  # live view, MCAP (issue 16)
+
+    add_live_arguments(p)
     p.set_defaults(func=_handler)
 
 
@@ -93,8 +96,6 @@ def execute(
     console: Console | None = None,
 ) -> tuple[RunResult, dict[str, Any], Path]:
     """Run, write the outputs to ``out``; return the result, the report and the PNG path."""
-    from ltlfleet.io.plot_run import plot_run
-
     prep = prepare(scenario, strategy=strategy, scenario_dir=scenario_dir, seed=seed)
     total = scenario.duration_s if duration_s is None else duration_s
     if console is None:
@@ -118,6 +119,16 @@ def execute(
                 scenario, duration_s=duration_s, seed=seed, prepared=prep,
                 scenario_dir=scenario_dir, on_tick=tick,
             )  # fmt: skip
+    report, png = write_outputs(result, scenario, out, animate=animate)
+    return result, report, png
+
+
+def write_outputs(
+    result: RunResult, scenario: Scenario, out: Path, *, animate: bool = False
+) -> tuple[dict[str, Any], Path]:
+    """report.json, trajectories.png (and trajectories.gif with ``animate``)."""
+    from ltlfleet.io.plot_run import plot_run
+
     report = build_report(result, scenario)
     write_report(report, out / "report.json")
     png = plot_run(result, scenario, out / "trajectories.png")
@@ -125,7 +136,7 @@ def execute(
         from ltlfleet.io.animate import animate_run
 
         animate_run(result, scenario, out / "trajectories.gif")
-    return result, report, png
+    return report, png
 
 
 def _handler(args: argparse.Namespace) -> int:
@@ -133,6 +144,10 @@ def _handler(args: argparse.Namespace) -> int:
     stem = scenario.name or args.scenario.stem
     out = args.out if args.out is not None else Path("ltlfleet-runs") / stem
     console = None if args.quiet else Console(stderr=True)
+    from ltlfleet.cli._live import run_live_command, wants_live
+
+    if wants_live(args):
+        return run_live_command(args, scenario, out, console)
     if args.distributed:  # one process per robot over Zenoh (H8)
         from ltlfleet.cli.sim import run_distributed_command
 
@@ -144,6 +159,27 @@ def _handler(args: argparse.Namespace) -> int:
         )  # fmt: skip
     except OSError as exc:
         raise ScenarioError(f"cannot write to {out}: {exc}") from None
+    print_summary(args, report, png, out, console)
+    return 0
+
+
+def report_and_print(
+    args: argparse.Namespace, result: RunResult, scenario: Scenario, out: Path,
+    console: Console | None,
+) -> None:  # fmt: skip
+    """Write the outputs of a finished run and print its summary (as ``ltlfleet run`` does)."""
+    try:
+        report, png = write_outputs(result, scenario, out, animate=args.animate)
+    except OSError as exc:
+        raise ScenarioError(f"cannot write to {out}: {exc}") from None
+    print_summary(args, report, png, out, console)
+
+
+def print_summary(
+    args: argparse.Namespace, report: dict[str, Any], png: Path, out: Path,
+    console: Console | None,
+) -> None:  # fmt: skip
+    """The table (unless quiet), the totals line and the paths written."""
     if console is not None:
         table_console().print(summary_table(report))
     totals = report["totals"]
@@ -155,4 +191,3 @@ def _handler(args: argparse.Namespace) -> int:
     print(f"figure: {png}")
     if args.animate:
         print(f"animation: {out / 'trajectories.gif'}")
-    return 0

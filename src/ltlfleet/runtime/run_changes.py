@@ -91,31 +91,37 @@ def change_task(agent: Agent, ltl: str, *, pose: Pose | None = None) -> Plan:
 
 
 def set_blocked(
-    agent: Agent,
+    agents: Sequence[Agent],
     base_ws: Workspace,
-    base_task: Task,
+    base_tasks: Sequence[Task],
     blocked: frozenset[int],
     *,
-    pose: Pose | None = None,
-) -> Plan:
-    """Make ``blocked`` (region indices) the cells blocked at run time, beyond the static ones.
+    poses: Sequence[Pose] | None = None,
+) -> tuple[Plan, ...]:
+    """Make ``blocked`` (region indices) the cells blocked at run time, for the whole team.
 
-    ``base_ws`` and ``base_task`` are the robot's workspace and task without run-time
-    blocks (unblocking a cell is setting a smaller set). The robot keeps its Büchi set
-    and replans from its current region; raises InfeasibleTaskError (the agent unchanged)
-    when no accepting run avoids the blocked cells, ValueError when the robot is in a
-    newly blocked cell. Returns the new plan.
+    A newly discovered static obstacle: ``base_ws`` and ``base_tasks[i]`` are the
+    workspace and robot i's task without run-time blocks (unblocking is setting a
+    smaller set). Every robot keeps its Büchi set and replans from its current region.
+    All or nothing: ValueError when a robot is in a newly blocked cell, and
+    InfeasibleTaskError (with the reason) when some robot has no accepting run avoiding
+    the cells; no agent is changed then. Returns the new plans, in robot order.
     """
-    region = _region(agent, pose)
-    if region in blocked - base_ws.blocked:
-        raise ValueError(f"robot {agent.ctx.name} is in {base_ws.regions[region].name}")
     ws = Workspace(
         base_ws.regions, base_ws.obstacles, base_ws.bounds, base_ws.blocked | blocked, base_ws.grid
     )
-    task = with_obstacles(base_task, blocked)
-    plan = optimal_plan(task, region, agent.buchi, gamma=agent.ctx.gamma, robot=agent.ctx.name)
-    install_plan(agent, task, agent.buchi, plan, workspace=ws, ts=task.ts)
-    return plan
+    staged = []
+    for i, agent in enumerate(agents):
+        region = _region(agent, None if poses is None else poses[i])
+        if region in blocked - base_ws.blocked:
+            raise ValueError(f"robot {agent.ctx.name} is in {base_ws.regions[region].name}")
+        task = with_obstacles(base_tasks[i], blocked)
+        buchi = agent.buchi
+        plan = optimal_plan(task, region, buchi, gamma=agent.ctx.gamma, robot=agent.ctx.name)
+        staged.append((task, buchi, plan))
+    for agent, (task, buchi, plan) in zip(agents, staged, strict=True):
+        install_plan(agent, task, buchi, plan, workspace=ws, ts=task.ts)
+    return tuple(plan for _, _, plan in staged)
 
 
 def synced_model(

@@ -155,7 +155,7 @@ def world_message(
              "sensing_radius_m": r.sensing_radius_m, "v_max_mps": r.bounds.v_max_mps,
              "w_max_radps": r.bounds.w_max_radps, "drivable": bool(d)}
             for r, d in zip(model.robots, drivable, strict=True)
-        ],  # fmt: skip
+        ],
         "people": [{"name": p.name, "radius_m": p.radius_m} for p in model.people],
         "dt_s": model.dt_s,
         "duration_s": duration_s,

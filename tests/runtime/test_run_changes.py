@@ -7,6 +7,7 @@ import pytest
 
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError, LtlSyntaxError
+from ltlfleet.geometry import Pose
 from ltlfleet.runtime.agent import Agent
 from ltlfleet.runtime.remote_input import RemoteInput, with_remote_inputs
 from ltlfleet.runtime.run_changes import change_task, set_blocked, synced_model
@@ -15,7 +16,6 @@ from ltlfleet.runtime.strategies import HumanView
 from ltlfleet.runtime.strategies.mixed_initiative import MixedInitiative
 from ltlfleet.runtime.tick_hook import TickState
 from ltlfleet.sim.collisions import obstacle_field
-from ltlfleet.geometry import Pose
 from support.live import live_scenario
 
 

@@ -29,7 +29,6 @@ from ltlfleet.planning import Plan, Task, compile_task, optimal_plan
 from ltlfleet.runtime.agent import TimedEvent
 from ltlfleet.runtime.bus import Bus
 from ltlfleet.runtime.runner import RunResult, run
-from ltlfleet.runtime.tick_hook import TickHook
 from ltlfleet.runtime.strategies import (
     AgentContext,
     HumanInputSource,
@@ -38,6 +37,7 @@ from ltlfleet.runtime.strategies import (
     load_strategy,
     load_wrapper,
 )
+from ltlfleet.runtime.tick_hook import TickHook
 from ltlfleet.sim.world import RobotModel, SimModel
 from ltlfleet.world import Workspace
 from ltlfleet.world.scenario import Scenario

@@ -5,8 +5,9 @@ in a daemon thread. The simulation thread talks to it through two thread-safe do
 
 * :meth:`LiveServer.publish` -- a server message to every viewer. It never blocks: the
   text is handed to the loop, and each viewer has its own outbox that keeps every
-  ``world``/``plan``/``status`` message but only the newest ``frame``, so a slow viewer
-  skips frames instead of slowing the run (or the other viewers).
+  ``world``/``plan``/``status`` message, in order, but of consecutive ``frame`` messages
+  only the newest, so a slow viewer skips frames instead of slowing the run (or the
+  other viewers).
 * :attr:`LiveServer.inbox` -- accepted control messages ``(client id, ClientMessage)``
   for the simulation to apply between ticks; :meth:`LiveServer.reply` answers one client.
 
@@ -193,8 +194,11 @@ class LiveServer:
             self._last_frame = text
         for v in self._viewers.values():
             if kind == "frame":
-                v.frame = text
+                v.frame = text  # an unsent older frame is dropped: only the newest counts
             else:
+                if v.frame is not None:  # keep the order: the frame before this message
+                    v.outbox.append(v.frame)
+                    v.frame = None
                 v.outbox.append(text)
             v.wake.set()
 

@@ -77,17 +77,20 @@ class LiveSession:
         if self.step_once:
             self.step_once, self.paused = False, True
             self._status(state)
+        self.finished = state.last
         self._frame(state, force=self.paused or state.last)
         self._wait(state)
         self._drain(state)
         self._drive_commands(state)
         if state.last:
-            self.finished = True
             self._status(state)
+        self._publish_replans(state)
+        return self.changes.synced(state)
+
+    def _publish_replans(self, state: TickState) -> None:
         for i in sorted(self.changes.replanned):
             self._publish_plan(state, i)
         self.changes.replanned.clear()
-        return self.changes.synced(state)
 
     def _wait(self, state: TickState) -> None:
         """Hold the tick until its pace time (or while paused), applying messages."""
@@ -113,6 +116,7 @@ class LiveSession:
             return
         while True:
             self._handle(state, *item)
+            self._publish_replans(state)
             try:
                 item = self.server.inbox.get_nowait()
             except queue.Empty:
@@ -167,6 +171,8 @@ class LiveSession:
             self.speed = msg.speed
         self._ref = None  # pace afresh from here
         self._status(state)
+        if self.paused:
+            self._frame(state, force=True)  # the page shows exactly where the run stopped
 
     def _drive_commands(self, state: TickState) -> None:
         """The command in force for each held robot this tick; a record when it changes."""

@@ -25,7 +25,8 @@ def _agent(i: int = 0) -> tuple[Agent, object]:
     from ltlfleet.runtime.bus import InProcessBus
 
     rm = prep.model.robots[i]
-    return Agent(prep.contexts[i], prep.strategies[i], InProcessBus(), prep.plans[i], rm.start), prep
+    agent = Agent(prep.contexts[i], prep.strategies[i], InProcessBus(), prep.plans[i], rm.start)
+    return agent, prep
 
 
 def test_change_task_replans_from_the_current_region_with_the_new_automaton() -> None:

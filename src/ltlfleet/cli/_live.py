@@ -1,5 +1,5 @@
 """The live-view options of ``ltlfleet run``: ``--live [--host H] [--port P] [--token [T]]``,
-``--speed X`` (docs/live.md).
+``--speed X``, ``--mcap FILE``, ``--foxglove [PORT]``, ``--replay-inputs FILE`` (docs/live.md).
 
 With ``--live`` the run is served to the page at ``http://H:P/`` (127.0.0.1:8765 by
 default), paced at real time unless ``--speed`` says otherwise (0: as fast as
@@ -17,6 +17,7 @@ from typing import Any
 from rich.console import Console
 
 from ltlfleet.errors import MissingExtraError, ScenarioError
+from ltlfleet.runtime.tick_hook import chain
 from ltlfleet.world.scenario import Scenario
 
 __all__ = ["add_live_arguments", "run_live_command", "wants_live"]
@@ -38,10 +39,16 @@ def add_live_arguments(p: argparse.ArgumentParser) -> None:
                    "(default 1)")  # fmt: skip
     g.add_argument("--replay-inputs", type=Path, default=None, metavar="FILE",
                    help="apply a human_inputs.json written by a live run")
+    g.add_argument("--mcap", type=Path, default=None, metavar="FILE",
+                   help="record the run as MCAP with Foxglove schemas (extra: foxglove)")
+    g.add_argument("--foxglove", type=int, nargs="?", const=8766, default=None, metavar="PORT",
+                   help="serve the run live to Foxglove on --host:PORT (default 8766)")
 
 
 def wants_live(args: argparse.Namespace) -> bool:
-    return bool(args.live or args.replay_inputs is not None)
+    """Whether ``ltlfleet run`` must take the live path (a hook on the in-process runner)."""
+    return bool(args.live or args.replay_inputs is not None or args.mcap is not None
+                or args.foxglove is not None)  # fmt: skip
 
 
 def _speed(args: argparse.Namespace) -> float:
@@ -59,29 +66,57 @@ def run_live_command(
     from ltlfleet.runtime.setup import prepare, run_scenario
 
     if args.distributed:
-        raise ScenarioError("--live and --replay-inputs work in-process only (drop --distributed)")
+        raise ScenarioError("--live, --mcap, --foxglove and --replay-inputs work in-process "
+                            "only (drop --distributed)")  # fmt: skip
     prep = prepare(sc, strategy=args.strategy, scenario_dir=args.scenario.parent, seed=args.seed)
     duration = sc.duration_s if args.duration is None else args.duration
-    hook: Any
+    hooks: list[Any] = []
     live = None
     if args.replay_inputs is not None:
         from ltlfleet.adapters.web.changes import changes_for, read_records, replay_hook
         from ltlfleet.runtime.remote_input import with_remote_inputs
 
         prep, remote = with_remote_inputs(prep)
-        hook = replay_hook(changes_for(prep, remote), read_records(args.replay_inputs))
-    else:
+        hooks.append(replay_hook(changes_for(prep, remote), read_records(args.replay_inputs)))
+    elif args.live:
         live = _start(args, prep, duration)
-        prep, hook = live.prepared, live.session
+        prep = live.prepared
+        hooks.append(live.session)
         print(f"live view: {live.url}", flush=True)
-    result = run_scenario(sc, duration_s=args.duration, seed=args.seed, prepared=prep,
-                          scenario_dir=args.scenario.parent, before_tick=hook)  # fmt: skip
+    sinks = _foxglove(args, hooks)
+    try:
+        result = run_scenario(sc, duration_s=args.duration, seed=args.seed, prepared=prep,
+                              scenario_dir=args.scenario.parent,
+                              before_tick=chain(*hooks))  # fmt: skip
+    finally:
+        if sinks:
+            from ltlfleet.adapters.foxglove import close_sinks
+
+            close_sinks(sinks)
     report_and_print(args, result, sc, out, console)
+    if args.mcap is not None:
+        print(f"mcap: {args.mcap}")
     if live is not None:
         print(f"human inputs: {live.write_inputs(out)}")
         print(f"run finished; the page stays up at {live.url} (Ctrl-C to stop)", flush=True)
         live.serve_forever()
     return 0
+
+
+def _foxglove(args: argparse.Namespace, hooks: list[Any]) -> list[Any]:
+    if args.mcap is None and args.foxglove is None:
+        return []
+    from ltlfleet.adapters.foxglove import open_log
+
+    try:
+        log, sinks = open_log(mcap=args.mcap, foxglove_port=args.foxglove, host=args.host)
+    except OSError as exc:
+        raise ScenarioError(f"--mcap {args.mcap}: cannot write: {exc}") from None
+    if args.foxglove is not None:
+        print(f"foxglove: ws://{args.host}:{args.foxglove} (subprotocol foxglove.sdk.v1)",
+              flush=True)  # fmt: skip
+    hooks.append(log)
+    return sinks
 
 
 def _start(args: argparse.Namespace, prep: Any, duration: float) -> Any:

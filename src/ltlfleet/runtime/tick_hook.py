@@ -1,4 +1,4 @@
-"""The runner's per-tick hook: what an outside controller (a live view, a bridge) sees and may change.
+"""The runner's per-tick hook: what an outside controller (live view, bridge) sees and changes.
 
 :func:`ltlfleet.runtime.runner.run` calls ``before_tick(state)`` at the start of every
 tick, before sensing, with a :class:`TickState`. The hook may
@@ -18,12 +18,12 @@ at the same ticks.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ltlfleet.runtime.agent import Agent, TimedEvent
 from ltlfleet.sim.world import SimModel, WorldState
 
-__all__ = ["TickHook", "TickState"]
+__all__ = ["TickHook", "TickState", "chain"]
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -44,3 +44,19 @@ class TickState:
 
 
 TickHook = Callable[[TickState], "tuple[SimModel, WorldState] | None"]
+
+
+def chain(*hooks: TickHook) -> TickHook:
+    """One hook running ``hooks`` in order; each sees the model and world the previous
+    ones returned (a live view that changes the run, then a recorder that logs it)."""
+
+    def run_all(state: TickState) -> tuple[SimModel, WorldState] | None:
+        changed: tuple[SimModel, WorldState] | None = None
+        for hook in hooks:
+            out = hook(state)
+            if out is not None:
+                changed = out
+                state = replace(state, model=out[0], world=out[1])
+        return changed
+
+    return run_all

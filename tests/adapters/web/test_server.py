@@ -3,6 +3,7 @@ robot, and a viewer that never reads does not hold the run back."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import threading
 import urllib.request
@@ -133,6 +134,6 @@ def test_a_viewer_that_never_reads_gets_frames_dropped_not_queued(live: LiveRun)
         for v in list(live.server._viewers.values()):
             kinds = [json.loads(t)["type"] for t in v.outbox]
             # never two frames in a row: frames are replaced, not queued
-            assert all(not (a == b == "frame") for a, b in zip(kinds, kinds[1:], strict=False))
+            assert all(not (a == b == "frame") for a, b in itertools.pairwise(kinds))
         _until(reader, "status", state="finished")
         del idle

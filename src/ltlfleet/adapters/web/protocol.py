@@ -21,6 +21,8 @@ from ltlfleet.geometry import Shape
 from ltlfleet.io.plot_run import atom_polarities
 from ltlfleet.logic import parse
 from ltlfleet.planning import Plan, Task
+from ltlfleet.runtime.agent import Agent
+from ltlfleet.runtime.strategies.mixed_initiative import MicMemory
 from ltlfleet.sim.world import SimModel, WorldState
 from ltlfleet.world import Workspace
 
@@ -34,6 +36,7 @@ __all__ = [
     "frame_message",
     "parse_client",
     "plan_message",
+    "robot_mode",
     "world_message",
 ]
 
@@ -210,3 +213,15 @@ def frame_message(
     ]
     return {"type": "frame", "t_s": world.time_s, "step": world.step, "status": status,
             "robots": robots, "people": people, "events": list(events)}  # fmt: skip
+
+
+def robot_mode(agent: Agent, *, held: bool = False) -> str:
+    """``vetoed`` (the guard overrules a pushing human), ``human`` (under takeover),
+    ``held`` (a viewer holds it, no input yet) or ``autonomous``."""
+    mem = agent.memory
+    if isinstance(mem, MicMemory):
+        if mem.vetoing:
+            return "vetoed"
+        if mem.takeover.active:
+            return "human"
+    return "held" if held else "autonomous"

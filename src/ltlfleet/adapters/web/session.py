@@ -28,10 +28,15 @@ from collections.abc import Callable
 from typing import Any
 
 from ltlfleet.adapters.web.changes import Changes
-from ltlfleet.adapters.web.protocol import ClientMessage, frame_message, plan_message, world_message
+from ltlfleet.adapters.web.protocol import (
+    ClientMessage,
+    frame_message,
+    plan_message,
+    robot_mode,
+    world_message,
+)
 from ltlfleet.adapters.web.server import LiveServer
 from ltlfleet.errors import InfeasibleTaskError, LtlfleetError, LtlSyntaxError
-from ltlfleet.runtime.strategies.mixed_initiative import MicMemory
 from ltlfleet.runtime.tick_hook import TickState
 from ltlfleet.sim.world import SimModel, WorldState
 
@@ -232,14 +237,8 @@ class LiveSession:
                                           events=events, status=self.state_name))  # fmt: skip
 
     def _mode(self, state: TickState, i: int) -> str:
-        mem = state.agents[i].memory
         src = self.changes.remote.get(i)
-        if isinstance(mem, MicMemory):
-            if mem.vetoing:
-                return "vetoed"
-            if mem.takeover.active:
-                return "human"
-        return "held" if src is not None and src.engaged else "autonomous"
+        return robot_mode(state.agents[i], held=src is not None and src.engaged)
 
     def after_run(self, *, poll_s: float = 0.2) -> None:
         """Answer control messages after the run ended (the page stays up): an error each."""

@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from ltlfleet.dynamics import Command
-from ltlfleet.errors import FormatError
+from ltlfleet.errors import FormatError, LtlfleetError
 from ltlfleet.geometry import distance_point_shape
 from ltlfleet.planning import Task, compile_task
 from ltlfleet.runtime.remote_input import RemoteInput
@@ -150,13 +150,17 @@ def read_records(path: Path) -> list[dict[str, Any]]:
 
 def replay_hook(changes: Changes, records: Sequence[dict[str, Any]]) -> TickHook:
     """A ``before_tick`` hook that applies ``records`` at their ticks, as the live run did."""
-    by_step: dict[int, list[dict[str, Any]]] = {}
-    for rec in records:
-        by_step.setdefault(int(rec["step"]), []).append(rec)
+    by_step: dict[int, list[tuple[int, dict[str, Any]]]] = {}
+    for n, rec in enumerate(records):
+        by_step.setdefault(int(rec["step"]), []).append((n, rec))
 
     def hook(state: TickState) -> tuple[SimModel, WorldState] | None:
-        for rec in by_step.get(state.step, ()):
-            changes.apply(rec, state)
+        for n, rec in by_step.get(state.step, ()):
+            try:
+                changes.apply(rec, state)
+            except (KeyError, TypeError, ValueError, LtlfleetError) as exc:
+                raise FormatError(f"human inputs, records[{n}] (step {rec['step']}): "
+                                  f"cannot apply {rec.get('type')!r}: {exc}") from None
         return changes.synced(state)
 
     return hook

@@ -49,6 +49,10 @@ _STATIC = {
 }
 
 
+_PUMP_S = 0.04  # how often the loop forwards what the simulation published (25 Hz);
+# more often costs the simulation dearly: each wake-up takes the GIL from its thread
+
+
 def is_loopback(host: str) -> bool:
     """Whether ``host`` names this machine only (127.0.0.0/8, ::1, localhost)."""
     return host == "localhost" or host.startswith("127.") or host == "::1"
@@ -92,6 +96,9 @@ class LiveServer:
         self._sticky: list[str] = []  # world first, then the latest plan per robot
         self._plans: dict[str, str] = {}
         self._last_frame: str | None = None
+        # (type, message, text, client id or None for all): filled by the simulation's
+        # thread, emptied by the loop every _PUMP_S (deque appends and pops are atomic)
+        self._pending: deque[tuple[str, dict[str, Any], str, int | None]] = deque()
         self._next_id = 0
         self._loop: asyncio.AbstractEventLoop | None = None
         self._server: Server | None = None
@@ -127,20 +134,17 @@ class LiveServer:
 
     def publish(self, message: dict[str, Any]) -> None:
         """Send ``message`` to every viewer (and to later ones, for world and plans)."""
-        loop = self._loop
-        if loop is None:
+        if self._loop is None:
             return
         text = json.dumps(message, separators=(",", ":"), allow_nan=False)
-        with contextlib.suppress(RuntimeError):
-            loop.call_soon_threadsafe(self._fanout, str(message.get("type")), message, text)
+        # A plain append: waking the loop from here would hand it the GIL at every tick.
+        self._pending.append((str(message.get("type")), message, text, None))
 
     def reply(self, cid: int, message: dict[str, Any]) -> None:
         """Send ``message`` to client ``cid`` only."""
-        loop = self._loop
-        if loop is not None:
+        if self._loop is not None:
             text = json.dumps(message, separators=(",", ":"))
-            with contextlib.suppress(RuntimeError):
-                loop.call_soon_threadsafe(self._send_to, cid, text)
+            self._pending.append((str(message.get("type")), message, text, cid))
 
     @property
     def viewer_count(self) -> int:
@@ -169,7 +173,19 @@ class LiveServer:
             self._server = server
             self.port = int(next(iter(server.sockets)).getsockname()[1])
             ready.set()
-            await self._stopped.wait()
+            while not self._stopped.is_set():
+                self._pump()
+                with contextlib.suppress(TimeoutError):
+                    await asyncio.wait_for(self._stopped.wait(), _PUMP_S)
+            self._pump()
+
+    def _pump(self) -> None:
+        while self._pending:
+            kind, message, text, cid = self._pending.popleft()
+            if cid is None:
+                self._fanout(kind, message, text)
+            else:
+                self._send_to(cid, text)
 
     def _http(self, conn: ServerConnection, request: Request) -> Response | None:
         path = request.path.partition("?")[0]

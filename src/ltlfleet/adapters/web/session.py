@@ -56,7 +56,7 @@ class LiveSession:
         duration_s: float,
         speed: float = 1.0,
         input_timeout_s: float = 0.5,
-        max_frame_hz: float = 50.0,
+        max_frame_hz: float = 25.0,
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self.server, self.changes = server, changes

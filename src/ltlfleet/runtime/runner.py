@@ -17,7 +17,7 @@ give the same :class:`RunResult` (and report) byte for byte.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 import numpy as np
@@ -28,7 +28,7 @@ from ltlfleet.geometry import Point
 from ltlfleet.planning import Plan
 from ltlfleet.runtime.agent import Agent, TimedEvent
 from ltlfleet.runtime.bus import Bus, InProcessBus
-from ltlfleet.runtime.metrics import MetricsAccumulator, RobotStats
+from ltlfleet.runtime.metrics import CollisionTotals, MetricsAccumulator, RobotStats
 from ltlfleet.runtime.strategies import AgentContext, HumanInputSource, HumanView, Strategy
 from ltlfleet.runtime.tick_hook import TickHook, TickState
 from ltlfleet.sim.collisions import obstacle_field, step_geometry
@@ -70,6 +70,7 @@ class RunResult:
     seed: int
     strategies: tuple[str, ...]
     final_world: WorldState
+    collision_totals: CollisionTotals = field(default_factory=CollisionTotals)
 
 
 _A = TypeVar("_A", bound=npt.NDArray[Any])
@@ -134,11 +135,11 @@ def run(
             if changed is not None:
                 model, world = changed
                 obstacles = obstacle_field(model.workspace)
-                metrics.retask([r.task for r in model.robots])
+                metrics.retask(model)
         rxy = world.robot_xy()
         pxy = world.person_xy()
         geo = step_geometry(rxy, model.robot_radii, pxy, model.person_radii, obstacles)
-        events += metrics.observe(t, geo)
+        events += metrics.observe(t, geo, world)
         robots_tr[k, :, 0:2] = rxy
         robots_tr[k, :, 2] = [r.pose.theta_rad for r in world.robots]
         if p:
@@ -194,4 +195,5 @@ def run(
         seed=seed,
         strategies=tuple(strategy_names) or ("?",) * n,
         final_world=world,
+        collision_totals=metrics.totals(),
     )

@@ -75,3 +75,38 @@ def test_replay_inputs_and_bad_options(tmp_path: Path, capsys) -> None:  # type:
     assert main(["run", str(sc), "--live", "--speed", "100", "--quiet"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--speed 100" in err
+
+
+def test_distributed_live_is_watched_and_refuses_control(tmp_path: Path) -> None:
+    from websockets.sync.client import connect
+
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "ltlfleet.cli.main", "run", str(_scenario(tmp_path)),
+           "--distributed", "--live", "--port", "0", "--speed", "2", "--quiet",
+           "--out", str(out)]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "PYTHONUNBUFFERED": "1"})  # fmt: skip
+    try:
+        assert proc.stdout is not None
+        first = proc.stdout.readline()
+        assert first.startswith("live view (watch only"), first + proc.stderr.read()
+        port = first.split(":")[-1].strip().rstrip("/")
+        with connect(f"ws://127.0.0.1:{port}/ws", open_timeout=10) as ws:
+            seen: dict[str, dict] = {}  # type: ignore[type-arg]
+            ws.send(json.dumps({"type": "takeover", "robot": "r0"}))
+            while "error" not in seen or "frame" not in seen or "plan" not in seen:
+                m = json.loads(ws.recv(timeout=60))
+                seen.setdefault(m["type"], m)
+        assert seen["world"]["robots"][0]["drivable"] is False
+        assert "cannot be driven" in seen["error"]["message"]
+        assert seen["frame"]["robots"][0]["mode"] == "remote"
+        assert seen["plan"]["targets"] == ["R4", "R12"]
+        while not (line := proc.stdout.readline()).startswith("run finished"):
+            assert line, "the command ended before the run finished"
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=30) == 130
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert (out / "report.json").exists()

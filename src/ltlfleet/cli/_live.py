@@ -20,14 +20,18 @@ from ltlfleet.errors import MissingExtraError, ScenarioError
 from ltlfleet.runtime.tick_hook import chain
 from ltlfleet.world.scenario import Scenario
 
-__all__ = ["add_live_arguments", "run_live_command", "wants_live"]
+__all__ = [
+    "add_live_arguments", "add_watch_arguments", "finish_watch", "run_live_command",
+    "start_watch_for", "wants_live",
+]  # fmt: skip
 
 
-def add_live_arguments(p: argparse.ArgumentParser) -> None:
-    """Add the live-view options to a sub-command's parser."""
+def add_watch_arguments(p: argparse.ArgumentParser) -> Any:
+    """The live-view options that ``ltlfleet sim`` has too; returns their group."""
     g = p.add_argument_group("live view (docs/live.md)")
     g.add_argument("--live", action="store_true",
-                   help="serve the run to a browser page, with takeover and task changes")
+                   help="serve the run to a browser page (in-process: with takeover, task "
+                   "changes and blocks; distributed: to watch it)")  # fmt: skip
     g.add_argument("--host", default="127.0.0.1",
                    help="address the page is served on (default 127.0.0.1; any other "
                    "address requires a token)")  # fmt: skip
@@ -37,6 +41,12 @@ def add_live_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument("--speed", type=float, default=None, metavar="X",
                    help="with --live: x real time, 0.25..8, or 0 for as fast as possible "
                    "(default 1)")  # fmt: skip
+    return g
+
+
+def add_live_arguments(p: argparse.ArgumentParser) -> None:
+    """Add the live-view, recording and replay options to ``ltlfleet run``'s parser."""
+    g = add_watch_arguments(p)
     g.add_argument("--replay-inputs", type=Path, default=None, metavar="FILE",
                    help="apply a human_inputs.json written by a live run")
     g.add_argument("--mcap", type=Path, default=None, metavar="FILE",
@@ -46,7 +56,7 @@ def add_live_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def wants_live(args: argparse.Namespace) -> bool:
-    """Whether ``ltlfleet run`` must take the live path (a hook on the in-process runner)."""
+    """Whether ``ltlfleet run`` must take the live path (a hook on the runner)."""
     return bool(args.live or args.replay_inputs is not None or args.mcap is not None
                 or args.foxglove is not None)  # fmt: skip
 
@@ -66,8 +76,7 @@ def run_live_command(
     from ltlfleet.runtime.setup import prepare, run_scenario
 
     if args.distributed:
-        raise ScenarioError("--live, --mcap, --foxglove and --replay-inputs work in-process "
-                            "only (drop --distributed)")  # fmt: skip
+        return _distributed(args, sc, out, console)
     prep = prepare(sc, strategy=args.strategy, scenario_dir=args.scenario.parent, seed=args.seed)
     duration = sc.duration_s if args.duration is None else args.duration
     hooks: list[Any] = []
@@ -101,6 +110,52 @@ def run_live_command(
         print(f"run finished; the page stays up at {live.url} (Ctrl-C to stop)", flush=True)
         live.serve_forever()
     return 0
+
+
+def _distributed(
+    args: argparse.Namespace, sc: Scenario, out: Path, console: Console | None
+) -> int:
+    """``ltlfleet run --distributed --live``: the page watches and paces the run."""
+    from ltlfleet.cli.sim import run_distributed_command
+    from ltlfleet.runtime.sim_server import world_model
+
+    if args.mcap is not None or args.foxglove is not None or args.replay_inputs is not None:
+        raise ScenarioError("--mcap, --foxglove and --replay-inputs work in-process only "
+                            "(drop --distributed)")  # fmt: skip
+    side = world_model(sc, strategy=args.strategy)
+    duration = sc.duration_s if args.duration is None else args.duration
+    watch = start_watch_for(args, sc, side.model, side.plans, duration)
+    status = run_distributed_command(args, sc, out, console, before_tick=watch.session
+                                     if watch is not None else None)  # fmt: skip
+    finish_watch(watch)
+    return status
+
+
+def start_watch_for(
+    args: argparse.Namespace, sc: Scenario, model: Any, plans: Any, duration_s: float
+) -> Any:
+    """With ``--live``: serve a run whose agents are elsewhere (watch and pace it only)."""
+    if not args.live:
+        return None
+    from ltlfleet.adapters.web.live import LiveOptions, start_watch
+
+    opts = LiveOptions(args.host, args.port, args.token or None, args.token is not None,
+                       _speed(args))  # fmt: skip
+    try:
+        watch = start_watch(model, plans, [r.task for r in sc.robots], opts,
+                            duration_s=duration_s)  # fmt: skip
+    except OSError as exc:
+        raise ScenarioError(f"--live: cannot serve on {args.host}:{args.port}: "
+                            f"{exc.strerror or exc} (choose another --port)") from None
+    print(f"live view (watch only: the agents run in other processes): {watch.url}", flush=True)
+    return watch
+
+
+def finish_watch(watch: Any) -> None:
+    """Keep the page of a watched run up until interrupted (nothing without ``--live``)."""
+    if watch is not None:
+        print(f"run finished; the page stays up at {watch.url} (Ctrl-C to stop)", flush=True)
+        watch.serve_forever()
 
 
 def _foxglove(args: argparse.Namespace, hooks: list[Any]) -> list[Any]:

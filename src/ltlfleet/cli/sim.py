@@ -61,6 +61,9 @@ def register(subparsers: Any) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     add_zenoh_arguments(p, default_mode="router")
     add_fault_arguments(p)
+    from ltlfleet.cli._live import add_watch_arguments  # live view, watch only (issue 16)
+
+    add_watch_arguments(p)
     p.set_defaults(func=_handler)
 
 
@@ -118,6 +121,7 @@ def execute_distributed(
     restarts: tuple[AgentRestart, ...] = (),
     console: Console | None = None,
     animate: bool = False,
+    before_tick: Any = None,
 ) -> tuple[dict[str, Any], Path]:
     """``ltlfleet run --distributed``: one agent process per robot on loopback."""
     total = sc.duration_s if duration_s is None else duration_s
@@ -133,6 +137,7 @@ def execute_distributed(
         run = run_distributed(
             sc, scenario_path, duration_s=duration_s, seed=seed, strategy=strategy,
             params=params, log_dir=out / "logs", restarts=restarts, on_tick=tick,
+            before_tick=before_tick,
         )  # fmt: skip
     finally:
         if bar is not None:
@@ -157,6 +162,10 @@ def _handler(args: argparse.Namespace) -> int:
                            params=params, topics=topics, injected_drops=injected)  # fmt: skip
         if console is not None:
             console.print(f"waiting for {len(sc.robots)} agent(s) on {', '.join(args.listen)}")
+        from ltlfleet.cli._live import finish_watch, start_watch_for
+
+        watch = start_watch_for(args, sc, server.side.model, server.side.plans, server.duration_s)
+        server.before_tick = None if watch is None else watch.session
         server.wait_for_agents(args.wait_agents)
         total = sc.duration_s if args.duration is None else args.duration
         bar, task = _progress(console, total)
@@ -178,6 +187,7 @@ def _handler(args: argparse.Namespace) -> int:
           f"{'yes' if report['totals']['all_satisfied'] else 'no'}")  # fmt: skip
     print(f"report: {out / 'report.json'}")
     print(f"figure: {png}")
+    finish_watch(watch)
     return 0
 
 
@@ -191,8 +201,9 @@ def add_distributed_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run_distributed_command(
-    args: argparse.Namespace, sc: Scenario, out: Path, console: Console | None
-) -> int:
+    args: argparse.Namespace, sc: Scenario, out: Path, console: Console | None,
+    before_tick: Any = None,
+) -> int:  # fmt: skip
     """The body of ``ltlfleet run --distributed``: run, write, print the summary."""
     from ltlfleet.cli.run import summary_table
 
@@ -201,7 +212,7 @@ def run_distributed_command(
     report, png = execute_distributed(
         sc, args.scenario, out, duration_s=args.duration, seed=args.seed,
         strategy=args.strategy, params=params, restarts=restarts, console=console,
-        animate=args.animate,
+        animate=args.animate, before_tick=before_tick,
     )  # fmt: skip
     if console is not None:
         table_console().print(summary_table(report))

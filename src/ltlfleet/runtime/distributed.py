@@ -36,6 +36,7 @@ from ltlfleet.runtime.faults import FaultyBus
 from ltlfleet.runtime.procs import ProcessGroup, ltlfleet_argv
 from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.sim_server import SimServer, TransportStats
+from ltlfleet.runtime.tick_hook import TickHook
 from ltlfleet.runtime.wire import Topics
 from ltlfleet.runtime.zenoh_bus import ZenohBus, ZenohSettings, free_tcp_port
 from ltlfleet.world.config import RuntimeParams
@@ -153,6 +154,7 @@ def run_distributed(
     restarts: Sequence[AgentRestart] = (),
     on_tick: Callable[[float], None] | None = None,
     host: str = "127.0.0.1",
+    before_tick: TickHook | None = None,
 ) -> DistributedRun:
     """Run ``sc`` with one agent process per robot on loopback (module docstring)."""
     rp = params if params is not None else sc.runtime
@@ -210,6 +212,7 @@ def run_distributed(
                     on_tick(t)
 
             server.on_tick = tick
+            server.before_tick = before_tick  # a watcher only: see SimServer.before_tick
             result = server.run()
             group.wait_all(timeout_s=10.0)
             codes = group.exited()

@@ -45,6 +45,7 @@ from ltlfleet.runtime.bus import LivelinessBus, wait_for_sample
 from ltlfleet.runtime.metrics import MetricsAccumulator
 from ltlfleet.runtime.runner import RunResult, Trace
 from ltlfleet.runtime.setup import person_model
+from ltlfleet.runtime.tick_hook import TickHook, TickState
 from ltlfleet.runtime.wire import CommandMsg, SentCount, SimStatus, Topics, WorldView
 from ltlfleet.sim.collisions import obstacle_field, step_geometry
 from ltlfleet.sim.sensing import detections_from_distances
@@ -201,6 +202,9 @@ class SimServer:
         self.seed = sc.seed if seed is None else seed
         self.side = world if world is not None else world_model(sc, strategy=strategy)
         self.on_tick = on_tick
+        # a watcher (the live view): called at the start of every tick, may pause the clock;
+        # it sees no agents (they run elsewhere) and cannot change the world
+        self.before_tick: TickHook | None = None
         self._injected = injected_drops
         names = self.side.model.robot_names
         self.stats = TransportStats({n: RobotTransport() for n in names})
@@ -257,6 +261,8 @@ class SimServer:
         self._status("running", 0, 0.0)
         for k in range(steps + 1):
             t = float(times[k])
+            if self.before_tick is not None:
+                self.before_tick(TickState(t, k, k == steps, model, world, (), events))
             rxy, pxy = world.robot_xy(), world.person_xy()
             geo = step_geometry(rxy, model.robot_radii, pxy, model.person_radii, obstacles)
             events += metrics.observe(t, geo, world)

@@ -192,7 +192,7 @@ def frame_message(
     model: SimModel,
     *,
     modes: Sequence[str],
-    cycles: Sequence[int],
+    cycles: Sequence[int | None],
     events: Sequence[dict[str, Any]],
     status: str,
 ) -> dict[str, Any]:

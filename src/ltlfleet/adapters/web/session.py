@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import queue
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from ltlfleet.adapters.web.changes import Changes
@@ -37,6 +37,7 @@ from ltlfleet.adapters.web.protocol import (
 )
 from ltlfleet.adapters.web.server import LiveServer
 from ltlfleet.errors import InfeasibleTaskError, LtlfleetError, LtlSyntaxError
+from ltlfleet.planning import Plan
 from ltlfleet.runtime.tick_hook import TickState
 from ltlfleet.sim.world import SimModel, WorldState
 
@@ -58,6 +59,7 @@ class LiveSession:
         input_timeout_s: float = 0.5,
         max_frame_hz: float = 25.0,
         clock: Callable[[], float] = time.monotonic,
+        plans: Sequence[Plan] = (),
     ) -> None:
         self.server, self.changes = server, changes
         self.duration_s = duration_s
@@ -65,6 +67,7 @@ class LiveSession:
         self.input_timeout_s = input_timeout_s
         self.frame_period_s = 1.0 / max_frame_hz
         self.clock = clock
+        self.plans = tuple(plans)  # first plans, for a run whose agents are elsewhere
         self.paused = False
         self.step_once = False
         self.finished = False
@@ -131,6 +134,11 @@ class LiveSession:
     def _handle(self, state: TickState, cid: int, msg: ClientMessage) -> None:
         if msg.type in ("pause", "resume", "step", "speed"):
             self._pacing(state, msg)
+        elif not state.agents:  # a distributed run: the agents live in other processes
+            self.server.reply(cid, {"type": "error", "of": msg.type, "robot": msg.robot,
+                                    "message": f"{msg.type} is not available in a distributed "
+                                    "run (the live view only watches it)"})  # fmt: skip
+            return
         elif msg.type == "drive":
             i = self.changes.names.index(msg.robot)
             self._drives[i] = (msg.v_mps, msg.w_radps, self.clock())
@@ -199,12 +207,18 @@ class LiveSession:
     # ---- publishing ----
     def _publish_world(self, state: TickState) -> None:
         remote = self.changes.remote
-        drivable = [i in remote for i in range(len(state.agents))]
+        drivable = [i in remote for i in range(len(state.model.robots))]
         self.server.publish(world_message(state.model, duration_s=self.duration_s,
                                           drivable=drivable,
                                           token=self.server.token is not None))  # fmt: skip
-        for i in range(len(state.agents)):
-            self._publish_plan(state, i)
+        if state.agents:
+            for i in range(len(state.agents)):
+                self._publish_plan(state, i)
+        for rm, rs, plan, ltl in zip(state.model.robots, state.world.robots, self.plans,
+                                     self.changes.ltl, strict=False):  # fmt: skip
+            if not state.agents:
+                self.server.publish(plan_message(rm.name, ltl, rm.task, plan, rs.buchi,
+                                                 state.model.workspace))  # fmt: skip
         self._status(state)
 
     def _publish_plan(self, state: TickState, i: int) -> None:
@@ -231,8 +245,9 @@ class LiveSession:
         self._seen_events = len(state.events)
         events = [{"t_s": e.time_s, "robot": e.robot, "kind": e.kind, "detail": e.detail}
                   for e in new[-50:]]  # fmt: skip
-        modes = [self._mode(state, i) for i in range(len(state.agents))]
-        cycles = [a.laps for a in state.agents]
+        n = len(state.model.robots)
+        modes = [self._mode(state, i) if state.agents else "remote" for i in range(n)]
+        cycles = [a.laps for a in state.agents] if state.agents else [None] * n
         self.server.publish(frame_message(state.world, state.model, modes=modes, cycles=cycles,
                                           events=events, status=self.state_name))  # fmt: skip
 

@@ -148,7 +148,7 @@
       card.querySelector(".mode").textContent = r.mode + (state.held === r.name ? " (you)" : "");
       card.querySelector(".mode").className = "mode " + r.mode;
       card.querySelector(".region").textContent = r.region || "-";
-      card.querySelector(".cycles").textContent = r.cycles;
+      card.querySelector(".cycles").textContent = r.cycles === null ? "-" : r.cycles;
       card.querySelector(".buchi").textContent = "{" + r.buchi.join(", ") + "}";
     }
     for (const p of f.people) {

@@ -57,3 +57,32 @@ def test_every_robots_pose_at_every_tick_is_in_the_mcap(tmp_path: Path) -> None:
         np.testing.assert_allclose(got[:, 1:3], result.trace.robots[:, i, 0:2], atol=1e-12)
         np.testing.assert_allclose(np.cos(got[:, 3] - result.trace.robots[:, i, 2]), 1.0,
                                    atol=1e-9)  # fmt: skip
+
+
+def test_the_sdk_server_speaks_foxglove_sdk_v1_and_advertises_the_channels() -> None:
+    import socket
+
+    from websockets.sync.client import connect
+
+    with socket.socket() as s:  # a free loopback port for the SDK's server
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    log, sinks = open_log(foxglove_port=port)
+    try:
+        sc = live_scenario(duration_s=0.5)
+        run_scenario(sc, prepared=prepare(sc), before_tick=log)  # the channels exist now
+        with connect(f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"],
+                     open_timeout=10) as ws:  # fmt: skip
+            assert ws.subprotocol == "foxglove.sdk.v1"
+            topics: set[str] = set()
+            for _ in range(20):
+                m = ws.recv(timeout=10)
+                if isinstance(m, str):
+                    doc = json.loads(m)
+                    if doc.get("op") == "advertise":
+                        topics |= {c["topic"] for c in doc["channels"]}
+                if {"/scene", "/status", "/events", "/robots/rosie0/pose"} <= topics:
+                    break
+        assert {"/scene", "/status", "/events", "/robots/rosie0/pose"} <= topics
+    finally:
+        close_sinks(sinks)

@@ -205,3 +205,19 @@ def test_a_click_blocks_a_cell_and_the_plans_avoid_it(page: Any, tmp_path: Path)
     assert k not in cells and result.collisions == 0
     for plan in result.final_plans:
         assert k not in plan.prefix + plan.suffix
+
+
+def test_the_page_shows_when_the_guard_overrides_the_driver(page: Any) -> None:
+    served = Served(20.0, 1.0)
+    served.open(page)
+    page.click("#card-rosie0 .take")
+    page.wait_for_function("document.querySelector('#card-rosie0 .mode').textContent"
+                           ".includes('(you)')")  # fmt: skip
+    page.keyboard.down("ArrowDown")  # rosie0 faces east from R1: backwards into the wall
+    page.wait_for_selector('#robot-rosie0[data-mode="vetoed"]', timeout=8000)
+    assert "vetoed" in str(page.text_content("#card-rosie0 .mode"))
+    page.keyboard.up("ArrowDown")
+    page.click("#card-rosie0 .give")
+    result = served.finish(page)
+    assert any(e.kind == "veto" and e.robot == "rosie0" for e in result.events)
+    assert result.collisions == 0

@@ -101,6 +101,7 @@ def test_control_needs_the_token_viewing_does_not() -> None:
     try:
         token = run.server.token
         assert token and f"?token={token}" in run.url
+        assert run.url.startswith("http://127.0.0.1:")  # loopback unless --host says otherwise
         with _ws(run) as ws:
             assert _until(ws, "world")["token_required"] is True
             ws.send(json.dumps({"type": "pause"}))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from ltlfleet.adapters.web.changes import changes_for, read_records, replay_hook, write_records
@@ -92,3 +94,46 @@ def test_pause_holds_the_run_and_step_advances_one_tick() -> None:
     run_scenario(sc, prepared=prep, before_tick=hook)
     assert statuses[1:] == [(3, "paused"), (4, "running"), (5, "paused"), (5, "running"),
                             (20, "finished")]  # fmt: skip
+
+
+def _capturing(sc, at, *, tick_wall_s):  # type: ignore[no-untyped-def]
+    """A session whose published and replied messages are kept (the server is not started)."""
+    prep, remote = with_remote_inputs(prepare(sc))
+    server = LiveServer(prep.model.robot_names, prep.model.workspace.names)
+    sent: list[dict] = []  # type: ignore[type-arg]
+    server.publish = sent.append  # type: ignore[method-assign]
+    server.reply = lambda cid, m: sent.append(m)  # type: ignore[method-assign]
+    now = [0.0]
+    session = LiveSession(server, changes_for(prep, remote), duration_s=sc.duration_s, speed=0,
+                          clock=lambda: now[0])  # fmt: skip
+
+    def hook(state: TickState):  # type: ignore[no-untyped-def]
+        now[0] = state.step * tick_wall_s
+        for msg in at.get(state.step, []):
+            server.inbox.put((1, msg))
+        return session(state)
+
+    run_scenario(sc, prepared=prep, before_tick=hook)
+    return session, sent
+
+
+def test_frames_are_sent_at_most_25_times_per_wall_second() -> None:
+    sc = live_scenario(duration_s=4)
+    _, sent = _capturing(sc, {}, tick_wall_s=0.01)  # 100 ticks per wall-clock second
+    steps = [m["step"] for m in sent if m["type"] == "frame"]
+    assert steps[0] == 0 and steps[-1] == 40  # the first and the last are always sent
+    assert all(b - a >= 4 for a, b in itertools.pairwise(steps[:-1]))
+    assert len(steps) <= 12
+
+
+def test_blocks_that_cannot_be_made_are_refused_with_a_reason() -> None:
+    sc = live_scenario(duration_s=1)
+    at = {2: [ClientMessage("block", region="R1"),  # rosie0 is in it
+              ClientMessage("block", region="R8"),  # rosie0's target: no accepting run left
+              ClientMessage("block", region="R14")]}  # fine  # fmt: skip
+    session, sent = _capturing(sc, at, tick_wall_s=0.1)
+    errors = [m["message"] for m in sent if m["type"] == "error"]
+    assert len(errors) == 2, errors
+    assert "robot rosie0 is in or next to R1" in errors[0]
+    assert "R8" in errors[1] and "rosie0" in errors[1]
+    assert [r["region"] for r in session.records] == ["R14"]

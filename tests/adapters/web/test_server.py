@@ -118,8 +118,15 @@ def test_control_needs_the_token_viewing_does_not() -> None:
 def test_a_non_loopback_host_implies_a_token() -> None:
     from ltlfleet.adapters.web.server import is_loopback
 
+    from ltlfleet.adapters.web.live import _token
+
     assert is_loopback("127.0.0.1") and is_loopback("::1") and is_loopback("localhost")
     assert not is_loopback("0.0.0.0") and not is_loopback("192.0.2.1")
+    assert _token(LiveOptions()) is None  # loopback: no token unless asked
+    assert _token(LiveOptions(require_token=True))  # --token without a value: made up
+    assert _token(LiveOptions(token="abc")) == "abc"
+    made = _token(LiveOptions(host="0.0.0.0"))  # not bound here: only the rule is checked
+    assert made is not None and len(made) >= 16
 
 
 def test_a_viewer_that_never_reads_gets_frames_dropped_not_queued(live: LiveRun) -> None:

@@ -116,9 +116,8 @@ def test_control_needs_the_token_viewing_does_not() -> None:
 
 
 def test_a_non_loopback_host_implies_a_token() -> None:
-    from ltlfleet.adapters.web.server import is_loopback
-
     from ltlfleet.adapters.web.live import _token
+    from ltlfleet.adapters.web.server import is_loopback
 
     assert is_loopback("127.0.0.1") and is_loopback("::1") and is_loopback("localhost")
     assert not is_loopback("0.0.0.0") and not is_loopback("192.0.2.1")

@@ -34,9 +34,9 @@ from ltlfleet.automata.normal import fold_weak_untils, mk_and, mk_or, nnf
 from ltlfleet.automata.reduce import reduce_simulation
 from ltlfleet.automata.tableau import Builder, build_tgba
 from ltlfleet.automata.tgba import Tgba, compress, letter_blocks, prune_useless, unpack
-from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
 from ltlfleet.logic.formula import FALSE, TRUE, Formula, Op
 from ltlfleet.logic.implication import is_universal
+from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
 
 #: Disjunctive states are tried only below this many per-term states (time bound).
 OR_STATES_LIMIT = 128

@@ -163,7 +163,7 @@ def hil_family(rng: np.random.Generator, name: str) -> tuple[Data, dict[str, Any
 
 def corridor_family(rng: np.random.Generator, name: str) -> tuple[Data, dict[str, Any]]:
     """Rooms of 3x2 cells at both ends of a 3-row grid; the middle row is the corridor."""
-    cols = int(rng.integers(7, 13))
+    cols = int(rng.integers(6, 11))
     rows = 3
     blocked = [r * cols + c for r in (0, 2) for c in range(2, cols - 2)]
     left = [r * cols + c for r in range(rows) for c in (0, 1)]

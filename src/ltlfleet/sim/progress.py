@@ -22,15 +22,12 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-import numpy as np
-import numpy.typing as npt
-
 from ltlfleet.planning import Task
 
 __all__ = ["RemainingCache", "longest_stall_s", "remaining_cost_m", "task_done"]
 
-FloatArray = npt.NDArray[np.float64]
-RemainingCache = dict[tuple[int, int, frozenset[int]], tuple[FloatArray, FloatArray] | None]
+Targets = tuple[tuple[float, float, float], ...]  # (x, y, V_P after entering) per neighbour
+RemainingCache = dict[tuple[int, int, frozenset[int]], Targets]
 
 
 def task_done(task: Task, buchi: frozenset[int]) -> bool:
@@ -42,17 +39,17 @@ def task_done(task: Task, buchi: frozenset[int]) -> bool:
     )
 
 
-def _targets(task: Task, region: int, buchi: frozenset[int]) -> tuple[FloatArray, FloatArray]:
-    """Centres of the neighbours with a finite potential after entering them, and those values."""
+def _targets(task: Task, region: int, buchi: frozenset[int]) -> Targets:
+    """Centre and potential (after entering) of each neighbour with a finite potential."""
     adj = task.ts.adjacency
     nbrs = adj.indices[adj.indptr[region] : adj.indptr[region + 1]]
-    pts, vals = [], []
+    out = []
     for r in nbrs.tolist():
         v = task.potential(r, task.advance(buchi, r))
         if math.isfinite(v):
-            pts.append(task.ts.centres[r])
-            vals.append(v)
-    return np.array(pts, dtype=np.float64).reshape(-1, 2), np.array(vals, dtype=np.float64)
+            x, y = task.ts.centres[r]
+            out.append((float(x), float(y), v))
+    return tuple(out)
 
 
 def remaining_cost_m(
@@ -66,11 +63,8 @@ def remaining_cost_m(
         hit = _targets(task, region, buchi)
         if cache is not None:
             cache[key] = hit
-    pts, vals = hit
-    if not vals.size:
-        return math.inf
-    d = np.hypot(pts[:, 0] - x_m, pts[:, 1] - y_m) + vals
-    return float(d.min())
+    # a handful of neighbours: plain floats beat numpy here (this runs per robot per tick)
+    return min((math.hypot(x - x_m, y - y_m) + v for x, y, v in hit), default=math.inf)
 
 
 def longest_stall_s(

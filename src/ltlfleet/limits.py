@@ -34,12 +34,13 @@ class Budgets:
     """Upper bounds on the sizes of work; each field is a count (documented in docs/limits.md)."""
 
     automaton_states: int = 100_000  # states of a translated (generalized) Büchi automaton
+    alphabet_letters: int = 65_536  # letters the translator enumerates (2**atoms, fewer if exclusive)
     product_states: int = 5_000_000  # reachable states of a product automaton
-    grid_cells: int = 1_000_000  # cells of a grid workspace (rows * cols)
+    grid_cells: int = 250_000  # cells of a grid workspace (rows * cols): ~20 s, ~0.6 GB
     tree_samples: int = 100_000  # samples of one local sampling tree (Algorithm 1)
     people: int = 1_000  # people in a scenario
     robots: int = 200  # robots in a scenario
-    ticks: int = 1_000_000  # simulated ticks of a run (duration / dt)
+    ticks: int = 100_000  # simulated ticks of a run (duration / dt): 2.8 h at 0.1 s
 
     @staticmethod
     def names() -> tuple[str, ...]:

@@ -90,6 +90,10 @@ def test_cli_rejects_bad_input(capsys: pytest.CaptureFixture[str]) -> None:
     assert "unknown family 'mazes'" in err and "Traceback" not in err
     assert main(["eval", "--strategies", "nominal+x", "--quiet"]) == 2
     assert main(["eval", "--replay", "/nonexistent.yaml", "--quiet"]) == 2
+    for bad in (["--duration", "nan"], ["--episodes", "0"], ["--workers", "x"]):
+        with pytest.raises(SystemExit) as exc:
+            main(["eval", *bad, "--quiet"])
+        assert exc.value.code == 2
 
 
 def test_summary_compares_with_the_baseline_on_the_same_scenarios() -> None:

@@ -23,12 +23,23 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from ltlfleet.cli._console import table_console
+from ltlfleet.cli._options import positive_seconds
 from ltlfleet.errors import ScenarioError
 from ltlfleet.eval import COLUMNS, FAMILIES, EpisodeSpec, parse_strategy, run_local, summarise
 
 __all__ = ["build_specs", "register", "replay", "summary_table"]
 
 DEFAULT_STRATEGIES = "local-comm,comm-free,nominal"
+
+
+def _at_least_one(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1, got {n}")
+    return n
 
 
 def register(subparsers: Any) -> None:
@@ -54,7 +65,7 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument(
         "--episodes",
-        type=int,
+        type=_at_least_one,
         default=3,
         metavar="N",
         help="scenarios per family (each run under every strategy; default 3)",
@@ -62,14 +73,14 @@ def register(subparsers: Any) -> None:
     p.add_argument("--seed", type=int, default=0, metavar="N", help="base seed (default 0)")
     p.add_argument(
         "--duration",
-        type=float,
+        type=positive_seconds,
         default=180.0,
         metavar="S",
         help="simulated seconds per episode (default 180)",
     )
     p.add_argument(
         "--workers",
-        type=int,
+        type=_at_least_one,
         default=os.cpu_count() or 1,
         metavar="N",
         help="worker processes (default: the number of CPUs)",

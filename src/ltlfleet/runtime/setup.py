@@ -37,6 +37,7 @@ from ltlfleet.runtime.strategies import (
     load_strategy,
     load_wrapper,
 )
+from ltlfleet.runtime.tick_hook import TickHook
 from ltlfleet.sim.world import RobotModel, SimModel
 from ltlfleet.world import Workspace
 from ltlfleet.world.scenario import Scenario
@@ -200,6 +201,7 @@ def run_scenario(
     bus: Bus | None = None,
     on_tick: Callable[[float], None] | None = None,
     prepared: Prepared | None = None,
+    before_tick: TickHook | None = None,
 ) -> RunResult:
     """Run a scenario in-process; overrides default to the scenario's values."""
     prep = prepared or prepare(sc, strategy=strategy, scenario_dir=scenario_dir, seed=seed)
@@ -221,4 +223,5 @@ def run_scenario(
         bus=bus,
         on_tick=on_tick,
         initial_events=prep.notes,
+        before_tick=before_tick,
     )

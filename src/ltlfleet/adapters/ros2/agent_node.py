@@ -9,7 +9,7 @@ and feeds it from ROS 2 topics (docs/ros2.md has the full table):
   the other robots' odometry and ``/people`` (``geometry_msgs/PoseArray``), sensed
   inside the robot's sensing radius; ``joy`` (``sensor_msgs/Joy``); ``task``
   (``std_msgs/String``, a new LTL task, validated by
-  :func:`~ltlfleet.runtime.retask.change_task`);
+  :func:`~ltlfleet.runtime.run_changes.change_task`);
 * out: ``cmd_vel`` (``geometry_msgs/Twist``, saturated to the robot's bounds),
   ``plan`` (``nav_msgs/Path``), ``status`` (``std_msgs/String``, JSON) and ``markers``
   (``visualization_msgs/MarkerArray``); broadcasts between robots on the shared comm
@@ -40,7 +40,7 @@ from ltlfleet.dynamics import Command, saturate
 from ltlfleet.errors import LtlfleetError
 from ltlfleet.geometry import Point, Pose
 from ltlfleet.runtime.agent import Agent, TimedEvent
-from ltlfleet.runtime.retask import change_task
+from ltlfleet.runtime.run_changes import change_task
 from ltlfleet.runtime.setup import RobotParts
 from ltlfleet.sim.sensing import Detections, detections_from_distances, pairwise_distances
 from ltlfleet.world.scenario import Scenario

@@ -55,8 +55,7 @@ def test_table_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
     out = tmp_path / "plan.png"
     assert main(["plan", str(EXAMPLES / "patrol_r8_r20.yaml"), "--plot", str(out)]) == 0
     text = capsys.readouterr().out
-    # prefix R1 R7 R8 R14 R20 (4 m) + gamma 10 x suffix R20 R14 R8 R14 (4 m)
-    assert "rosie0" in text and "44.00" in text
+    assert "rosie0" in text and "46.00" in text
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

@@ -44,7 +44,7 @@ from ltlfleet.logic import (
     Xor,
     ap,
 )
-from support.lasso import Letter, accepts, holds
+from support.lasso import Letter, _sccs, accepts, holds
 
 Build = Callable[[tuple[Formula, ...]], Formula]
 
@@ -143,7 +143,8 @@ def intersection_empty(a: Buchi, b: Buchi) -> bool:
                         seen.add(nxt)
                         stack.append(nxt)
         succ[node] = out
-    for scc in _sccs(succ):
+    starts = [(p, q) for p in a.initial for q in b.initial]
+    for scc in _sccs(starts, lambda node: succ[node]):
         if len(scc) == 1:
             (only,) = scc
             if only not in succ[only]:
@@ -151,48 +152,6 @@ def intersection_empty(a: Buchi, b: Buchi) -> bool:
         if any(p in a.accepting for p, _ in scc) and any(q in b.accepting for _, q in scc):
             return False
     return True
-
-
-def _sccs(succ: dict[tuple[int, int], list[tuple[int, int]]]) -> list[set[tuple[int, int]]]:
-    """Tarjan's SCCs of a finite graph, iteratively."""
-    index: dict[tuple[int, int], int] = {}
-    low: dict[tuple[int, int], int] = {}
-    on: set[tuple[int, int]] = set()
-    stack: list[tuple[int, int]] = []
-    out: list[set[tuple[int, int]]] = []
-    for root in succ:
-        if root in index:
-            continue
-        work = [(root, 0)]
-        index[root] = low[root] = len(index)
-        stack.append(root)
-        on.add(root)
-        while work:
-            v, i = work[-1]
-            if i < len(succ[v]):
-                work[-1] = (v, i + 1)
-                w = succ[v][i]
-                if w not in index:
-                    index[w] = low[w] = len(index)
-                    stack.append(w)
-                    on.add(w)
-                    work.append((w, 0))
-                elif w in on:
-                    low[v] = min(low[v], index[w])
-                continue
-            work.pop()
-            if work:
-                low[work[-1][0]] = min(low[work[-1][0]], low[v])
-            if low[v] == index[v]:
-                comp = set()
-                while True:
-                    w = stack.pop()
-                    on.discard(w)
-                    comp.add(w)
-                    if w == v:
-                        break
-                out.append(comp)
-    return out
 
 
 # -- the check --------------------------------------------------------------------------
@@ -212,7 +171,36 @@ def random_word(rng: random.Random, atoms: Sequence[str]) -> tuple[list[Letter],
     def letter() -> Letter:
         return frozenset(a for a in atoms if rng.random() < 0.5)
 
-    return [letter() for _ in range(rng.randint(0, 4))], [letter() for _ in range(rng.randint(1, 4))]
+    return [letter() for _ in range(rng.randint(0, 4))], [
+        letter() for _ in range(rng.randint(1, 4))
+    ]
+
+
+def check_exclusive(
+    f: Formula, group: Sequence[str], *, words: int = 20, seed: int = 0
+) -> Failure | None:
+    """``translate(f, exclusive=[group])`` against the lasso evaluator on words where at
+    most one atom of ``group`` holds at a time."""
+    nba = translate(f, exclusive=[list(group)])
+    rng = random.Random(seed)
+    atoms = sorted(f.atoms() | set(group))
+    for _ in range(words):
+        prefix, loop = random_word(rng, atoms)
+        prefix, loop = (
+            [_one_of(rng, x, group) for x in prefix],
+            [_one_of(rng, x, group) for x in loop],
+        )
+        if accepts(nba, prefix, loop) != holds(f, prefix, loop):
+            word = f"{[sorted(x) for x in prefix]} cycle {[sorted(x) for x in loop]}"
+            return Failure(f, f"exclusive {list(group)}: wrong on {word}")
+    return None
+
+
+def _one_of(rng: random.Random, letter: Letter, group: Sequence[str]) -> Letter:
+    """``letter`` with at most one atom of ``group`` kept."""
+    inside = sorted(letter.intersection(group))
+    keep = {rng.choice(inside)} if inside and rng.random() < 0.8 else set()
+    return frozenset((letter - set(group)) | keep)
 
 
 def check(f: Formula, *, words: int = 20, seed: int = 0) -> Failure | None:
@@ -267,7 +255,7 @@ def _candidates(f: Formula) -> list[Formula]:
             out.append(_rebuild(f, f.children[:i] + f.children[i + 1 :]))
     for i, c in enumerate(f.children):
         for smaller in _candidates(c):
-            out.append(_rebuild(f, f.children[:i] + (smaller,) + f.children[i + 1 :]))
+            out.append(_rebuild(f, (*f.children[:i], smaller, *f.children[i + 1:])))
     return out
 
 

@@ -48,6 +48,7 @@ from ltlfleet.control.nominal import PlanProgress, nominal_command, start_progre
 from ltlfleet.control.sampling_tree import LocalTreeResult, TreeContext, grow_local_tree
 from ltlfleet.control.steering import end_pose
 from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts, outranks
+from ltlfleet.coordination.progress import remaining_plan_cost_m
 from ltlfleet.coordination.motion import entry_point, safety_stop, upcoming_regions, wall_stop
 from ltlfleet.coordination.trajectory import clip_to_disc, path_regions
 from ltlfleet.dynamics import Command
@@ -123,16 +124,18 @@ class LocalCommStrategy:
 
     def _trajectory(
         self, ctx: AgentContext, obs: Observation, path: list[Point], mem: LocalCommMemory,
-        mode: Literal["plan", "local", "hold"],
+        mode: Literal["plan", "local", "hold"], progress: PlanProgress | None = None,
     ) -> LocalTrajectory:
+        """The broadcast; ``progress`` is the plan being installed this tick, if any."""
         here = obs.pose.point
         pts = clip_to_disc(
             [here, *path], here, ctx.sensing_radius_m, ctx.local_comm.trajectory_step_m
         )
         regions = path_regions(ctx.workspace, pts)  # non-empty: decide() checked obs.region
         names = tuple(ctx.workspace.regions[r].name for r in regions)
-        pot = (
-            ctx.task.potential(obs.region, obs.buchi) if obs.region is not None else math.inf
+        pot = (  # the priority quantity: it falls with every region entered along the plan
+            remaining_plan_cost_m(progress or obs.progress, ctx.ts)
+            if obs.region is not None and not mem.lost else math.inf
         )
         defer = tuple(sorted(mem.defer_to)) if obs.time_s < mem.defer_until_s else ()
         return LocalTrajectory(
@@ -396,9 +399,11 @@ class LocalCommStrategy:
         path: list[Point], mode: Literal["plan", "local", "hold"], plan: Plan | None,
         events: tuple[Event, ...],
     ) -> Decision[LocalCommMemory]:
-        msg = self._trajectory(ctx, obs, path, mem, mode)
-        # age: time spent yielding or holding since the last accepting state
-        waited = 0.0 if msg.potential_m == 0.0 else mem.waited_s + (
+        fresh = None if plan is None or obs.region is None else start_progress(plan, obs.region)
+        msg = self._trajectory(ctx, obs, path, mem, mode, fresh)
+        # age: time spent yielding or holding since the last accepting state (V_P = 0)
+        accepting = obs.region is not None and ctx.task.potential(obs.region, obs.buchi) == 0.0
+        waited = 0.0 if accepting else mem.waited_s + (
             ctx.dt_s if mode != "plan" or cmd == _STOP else 0.0
         )
         mem = replace(mem, last_sent=msg, waited_s=waited)

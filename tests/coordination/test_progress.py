@@ -8,6 +8,8 @@ the seeded random property test checks on the plans the robots really follow.
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -47,9 +49,9 @@ def test_v_p_rises_along_the_optimal_prefix_but_the_plan_cost_falls() -> None:
     plan = optimal_plan(task, 5)  # start R6
     steps = _walk(task, plan, len(plan.prefix) - 1)
     v_p = [task.potential(r, b) for _, r, b in steps]
-    assert any(b > a for a, b in zip(v_p, v_p[1:], strict=False))  # V_P is not monotone
+    assert any(b > a for a, b in itertools.pairwise(v_p))  # V_P is not monotone
     cost = [remaining_plan_cost_m(p, task.ts) for p, _, _ in steps]
-    assert all(b < a for a, b in zip(cost[:-1], cost[1:-1], strict=False))
+    assert all(b < a for a, b in itertools.pairwise(cost[:-1]))
     assert cost[-2] == pytest.approx(task.ts.move_cost(steps[-2][1], steps[-1][1]))
 
 
@@ -90,7 +92,7 @@ def test_plan_cost_falls_with_every_region_entered_on_random_grids() -> None:
         plan = optimal_plan(task, start)
         steps = _walk(task, plan, len(plan.prefix) + 2 * len(plan.suffix))
         bound = plan.prefix_cost + plan.suffix_cost + 1e-9
-        for (p0, r0, _), (p1, r1, b1) in zip(steps, steps[1:], strict=False):
+        for (p0, r0, _), (p1, r1, b1) in itertools.pairwise(steps):
             c0 = remaining_plan_cost_m(p0, task.ts)
             c1 = remaining_plan_cost_m(p1, task.ts)
             assert c1 <= bound

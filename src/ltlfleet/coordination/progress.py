@@ -10,9 +10,9 @@ R3/R13, b on R1/R14, start R6: V_P along the optimal prefix is 5, 6, 6, 5, ...;
 ``tests/coordination/test_progress.py`` keeps this counterexample).
 
 :func:`remaining_plan_cost_m` is the cost, along the plan the robot follows, from the
-route region it last reached to the plan's next visit of its accepting region ``suffix[0]`` (the end of the
-prefix, then the end of every lap of the cycle, which ``start_progress`` rotates to end
-there). Every move has a positive cost (a centre distance), so
+route region it last reached to the plan's next visit of its accepting region
+``suffix[0]`` (the end of the prefix, then the end of every lap of the cycle, which
+``start_progress`` rotates to end there). Every move has a positive cost, so
 entering the next region of the route lowers it by exactly that move's cost; it rises
 only when the robot reaches the accepting visit (progress on its task: it jumps to the
 length of the next lap) or installs a new plan (which a robot keeping its plan does not).

@@ -48,8 +48,8 @@ from ltlfleet.control.nominal import PlanProgress, nominal_command, start_progre
 from ltlfleet.control.sampling_tree import LocalTreeResult, TreeContext, grow_local_tree
 from ltlfleet.control.steering import end_pose
 from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts, outranks
-from ltlfleet.coordination.progress import remaining_plan_cost_m
 from ltlfleet.coordination.motion import entry_point, safety_stop, upcoming_regions, wall_stop
+from ltlfleet.coordination.progress import remaining_plan_cost_m
 from ltlfleet.coordination.trajectory import clip_to_disc, path_regions
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import FormatError, InfeasibleTaskError

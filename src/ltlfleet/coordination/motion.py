@@ -6,7 +6,9 @@
 * :func:`entry_point` -- a region-centre detour when the straight line to the next
   target would bring the footprint too close to an obstacle;
 * :func:`wall_stop` -- cancel a command whose next tick would bring the footprint onto
-  a static obstacle or blocked region, or the centre out of the workspace.
+  a static obstacle or blocked region, or the centre out of the workspace;
+* :func:`detour_point`, :func:`portal_point` -- through the shared edge of two polygon
+  regions when the straight line between them would cut through a third.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from ltlfleet.control.nominal import PlanProgress
 from ltlfleet.control.steering import end_pose
 from ltlfleet.control.tree_checks import arc_sagitta, is_obstacles_free, point_shape_distance
 from ltlfleet.dynamics import Command
-from ltlfleet.geometry import MovingDisc, Point, Pose
+from ltlfleet.geometry import MovingDisc, Point, Pose, Shape
 from ltlfleet.world.regions import Workspace
 
 
@@ -81,12 +83,7 @@ def entry_point(
     From a region's centre it runs centre to centre, half a cell from every wall, so the
     detour is rare and short.
     """
-    reach = here.distance_to(target) + footprint_m + margin_m
-    shapes = [
-        s for s in (*ws.obstacles, *(ws.regions[k].shape for k in sorted(ws.blocked)))
-        if point_shape_distance(here, s) <= reach
-    ]
-    if region is None or is_obstacles_free(here, target, shapes, footprint_m + margin_m):
+    if region is None or _clear(ws, here, target, footprint_m + margin_m):
         return None
     return ws.regions[region].centre
 
@@ -121,3 +118,88 @@ def wall_stop(
     if is_obstacles_free(here, end.point, shapes, footprint_m, bulge_m=bulge):
         return cmd
     return Command(0.0, cmd.w_radps)
+
+
+def portal_point(ws: Workspace, region: int, target: int, inset_m: float) -> Point | None:
+    """A point of ``target`` just past the longest boundary it shares with ``region``.
+
+    The midpoint of the shared stretch of boundary, moved ``inset_m`` into ``target``
+    (at most half way to its centre); None when the two regions share no edge. For
+    polygon regions the straight line between two centres can cut through a third
+    region (a blocked hall between a bay and a corridor); through the shared edge the
+    robot passes from one region into the other and nowhere else.
+    """
+    best: tuple[float, Point, Point] | None = None
+    a_shape, b_shape = ws.regions[region].shape, ws.regions[target].shape
+    for p, q in _sides(a_shape):
+        for r, s in _sides(b_shape):
+            seg = _overlap(p, q, r, s)
+            if seg is not None and (best is None or seg[0] > best[0]):
+                best = seg
+    if best is None:
+        return None
+    _, lo, hi = best
+    mid = Point((lo.x_m + hi.x_m) / 2, (lo.y_m + hi.y_m) / 2)
+    length = lo.distance_to(hi)
+    nx, ny = -(hi.y_m - lo.y_m) / length, (hi.x_m - lo.x_m) / length
+    c = ws.regions[target].centre
+    depth = (c.x_m - mid.x_m) * nx + (c.y_m - mid.y_m) * ny
+    if depth < 0.0:
+        nx, ny, depth = -nx, -ny, -depth
+    step = min(inset_m, depth / 2)
+    return Point(mid.x_m + nx * step, mid.y_m + ny * step)
+
+
+def _sides(shape: Shape) -> list[tuple[Point, Point]]:
+    v = shape.vertices()
+    return list(zip(v, v[1:] + v[:1], strict=True))
+
+
+def _overlap(a: Point, b: Point, c: Point, d: Point) -> tuple[float, Point, Point] | None:
+    """(length, start, end) of the overlap of segments [a, b] and [c, d] when collinear."""
+    dx, dy = b.x_m - a.x_m, b.y_m - a.y_m
+    length = math.hypot(dx, dy)
+    if length < 1e-12:
+        return None
+    ux, uy = dx / length, dy / length
+    for p in (c, d):
+        if abs((p.x_m - a.x_m) * uy - (p.y_m - a.y_m) * ux) > 1e-7:
+            return None
+    tc = (c.x_m - a.x_m) * ux + (c.y_m - a.y_m) * uy
+    td = (d.x_m - a.x_m) * ux + (d.y_m - a.y_m) * uy
+    lo, hi = max(0.0, min(tc, td)), min(length, max(tc, td))
+    if hi - lo <= 1e-7:
+        return None
+    return hi - lo, Point(a.x_m + ux * lo, a.y_m + uy * lo), Point(a.x_m + ux * hi, a.y_m + uy * hi)
+
+
+def detour_point(
+    ws: Workspace, here: Point, region: int | None, target: int, goal: Point, *,
+    footprint_m: float, margin_m: float,
+) -> Point | None:
+    """Where to drive instead of ``goal`` (a point of region ``target``); None: go straight.
+
+    When the straight line ``here -> goal`` would bring the footprint within
+    ``margin_m`` of its clearance to an obstacle or blocked region: the first of the
+    :func:`portal_point` of ``region -> target`` (just inside ``target``), the same
+    portal seen from ``target`` (just inside ``region``, the approach) and the centre
+    of ``region`` (:func:`entry_point`) to which the line is clear.
+    """
+    clearance = footprint_m + margin_m
+    if region is None or _clear(ws, here, goal, clearance):
+        return None
+    if region != target:
+        for a, b in ((region, target), (target, region)):
+            portal = portal_point(ws, a, b, clearance)
+            if portal is not None and _clear(ws, here, portal, clearance):
+                return portal
+    return ws.regions[region].centre
+
+
+def _clear(ws: Workspace, a: Point, b: Point, clearance_m: float) -> bool:
+    reach = a.distance_to(b) + clearance_m
+    shapes = [
+        s for s in (*ws.obstacles, *(ws.regions[k].shape for k in sorted(ws.blocked)))
+        if point_shape_distance(a, s) <= reach
+    ]
+    return is_obstacles_free(a, b, shapes, clearance_m)

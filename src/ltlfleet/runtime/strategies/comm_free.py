@@ -37,7 +37,14 @@ from ltlfleet.control.mpc import (
 )
 from ltlfleet.control.mpc_passing import PassingRule, in_the_way, passing_point
 from ltlfleet.control.mpc_problem import shape_distance
-from ltlfleet.control.nominal import start_progress
+from ltlfleet.control.nominal import (
+    PlanProgress,
+    nominal_command,
+    nominal_waypoint,
+    start_progress,
+)
+from ltlfleet.coordination.motion import detour_point
+from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Box, Point, Pose, Shape
 from ltlfleet.runtime.strategies import (
     AgentContext,
@@ -46,7 +53,7 @@ from ltlfleet.runtime.strategies import (
     Observation,
     SensedDisc,
 )
-from ltlfleet.runtime.strategies.nominal import NominalStrategy
+from ltlfleet.runtime.strategies.nominal import NominalStrategy, task_lost
 
 __all__ = ["CommFreeMemory", "CommFreeStrategy", "make", "mpc_problem_for", "static_shapes"]
 
@@ -54,6 +61,7 @@ MAX_SENSED = 4
 DISC_TIERS = (1, 2, MAX_SENSED)
 MAX_STATIC = 4
 MAX_TRAPS = 4
+DETOUR_MARGIN_M = 0.03  # clearance asked of the straight line to the next waypoint
 
 
 @dataclass(frozen=True, slots=True)
@@ -178,13 +186,15 @@ class CommFreeStrategy:
         base = self.nominal.decide(ctx, obs, memory.nominal)
         tracked = track_discs(memory.tracked, obs, ctx.mpc.hold_s, passing=memory.passing,
                               pass_hold_s=ctx.mpc.pass_hold_s)
+        progress = obs.progress
+        if base.plan is not None and obs.region is not None:
+            progress = start_progress(base.plan, obs.region)
+        target = progress.target
         if not tracked:
             mem = CommFreeMemory(False, None, memory.activations, memory.solves,
                                  memory.failures, None, base.memory, (), frozenset())
-            return Decision(base.command, mem, base.plan, base.events)
-        target = obs.progress.target
-        if base.plan is not None and obs.region is not None:
-            target = start_progress(base.plan, obs.region).target
+            cmd = _follow(ctx, obs, progress, memory.nominal, base.command)
+            return Decision(cmd, mem, base.plan, base.events)
         events = list(base.events)
         activations = memory.activations
         if not memory.active:
@@ -212,6 +222,19 @@ class CommFreeStrategy:
         if not (math.isfinite(command.v_mps) and math.isfinite(command.w_radps)):
             command = type(command)(0.0, 0.0)
         return Decision(command, mem, base.plan, tuple(events))
+
+
+def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed: Any,
+            command: Command) -> Command:
+    """The nominal ``command``, unless the straight line to its waypoint cuts through an
+    obstacle or blocked region: then towards the :func:`detour_point` (polygon regions)."""
+    if obs.region is None or task_lost(ctx, obs) or progress.stays:
+        return command
+    was = passed if isinstance(passed, int) else None
+    goal, _ = nominal_waypoint(progress, obs.pose, ctx.centres, ctx.nominal, was)
+    via = detour_point(ctx.workspace, obs.pose.point, obs.region, progress.target, goal,
+                       footprint_m=ctx.footprint_radius_m, margin_m=DETOUR_MARGIN_M)
+    return command if via is None else nominal_command(obs.pose, via, ctx.nominal, ctx.bounds)
 
 
 def track_discs(

@@ -48,7 +48,7 @@ from ltlfleet.control.nominal import PlanProgress, nominal_command, start_progre
 from ltlfleet.control.sampling_tree import LocalTreeResult, TreeContext, grow_local_tree
 from ltlfleet.control.steering import end_pose
 from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts, outranks
-from ltlfleet.coordination.motion import entry_point, safety_stop, upcoming_regions, wall_stop
+from ltlfleet.coordination.motion import detour_point, safety_stop, upcoming_regions, wall_stop
 from ltlfleet.coordination.progress import remaining_plan_cost_m
 from ltlfleet.coordination.trajectory import clip_to_disc, path_regions
 from ltlfleet.dynamics import Command
@@ -211,12 +211,14 @@ class LocalCommStrategy:
                 progress = start_progress(plan, obs.region)  # type: ignore[arg-type]
                 events = (*events, Event("deviation", "off route: replanned"))
         if plan is not None or mem.via is None:  # is the straight line to the target clear?
-            via = entry_point(
-                ctx.workspace, obs.pose.point, obs.region, ctx.centres[progress.target],
-                footprint_m=ctx.footprint_radius_m, margin_m=_VIA_MARGIN_M,
+            via = detour_point(
+                ctx.workspace, obs.pose.point, obs.region, progress.target,
+                ctx.centres[progress.target], footprint_m=ctx.footprint_radius_m,
+                margin_m=_VIA_MARGIN_M,
             )
             mem = replace(mem, via=via)
-        if mem.via is not None and obs.pose.point.distance_to(mem.via) <= _VIA_REACHED_M:
+        reached = max(_VIA_REACHED_M, ctx.nominal.arrive_radius_m)  # the follower stops there
+        if mem.via is not None and obs.pose.point.distance_to(mem.via) <= reached:
             mem = replace(mem, via=None)
         path = ([mem.via] if mem.via is not None else []) + self._plan_path(ctx, progress)
         me = self._trajectory(ctx, obs, path, mem, "plan")

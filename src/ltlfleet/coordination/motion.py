@@ -203,3 +203,23 @@ def _clear(ws: Workspace, a: Point, b: Point, clearance_m: float) -> bool:
         if point_shape_distance(a, s) <= reach
     ]
     return is_obstacles_free(a, b, shapes, clearance_m)
+
+
+def trap_stop(
+    ws: Workspace, pose: Pose, cmd: Command, traps: frozenset[int], *, dt_s: float
+) -> Command:
+    """``cmd``, or ``cmd`` with v = 0 if its next ``dt_s`` would take the centre into one
+    of the ``traps`` (regions whose entry loses the task) from outside it.
+
+    A Büchi edge fires on the region the centre enters, so the centre is what must
+    stay out. Turning in place stays allowed; a robot already in such a region may move
+    (it can only be leaving).
+    """
+    if cmd.v_mps == 0.0 or not traps:
+        return cmd
+    here = ws.region_index_at(pose.point)
+    end = end_pose(pose, cmd.v_mps, cmd.w_radps, dt_s)
+    there = ws.region_index_at(end.point)
+    if there is not None and there != here and there in traps:
+        return Command(0.0, cmd.w_radps)
+    return cmd

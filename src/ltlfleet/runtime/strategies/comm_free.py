@@ -24,7 +24,7 @@ The solver is built once per robot in :func:`make`; the memory carries the warm 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ltlfleet.control.mpc import (
@@ -43,15 +43,23 @@ from ltlfleet.control.nominal import (
     nominal_waypoint,
     start_progress,
 )
-from ltlfleet.coordination.motion import detour_point
+from ltlfleet.coordination.motion import detour_point, trap_stop, wall_stop
+from ltlfleet.coordination.standoff import cut_regions
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Box, Point, Pose, Shape
+from ltlfleet.planning import Plan
 from ltlfleet.runtime.strategies import (
     AgentContext,
     Decision,
     Event,
     Observation,
     SensedDisc,
+)
+from ltlfleet.runtime.strategies.comm_free_standoff import (
+    Standoff,
+    resolve,
+    retreat_target,
+    update_stall,
 )
 from ltlfleet.runtime.strategies.nominal import NominalStrategy, task_lost
 
@@ -78,6 +86,7 @@ class CommFreeMemory:
     nominal: Any = None
     tracked: tuple[tuple[SensedDisc, float], ...] = ()
     passing: frozenset[str] = frozenset()
+    standoff: Standoff = field(default_factory=Standoff)
 
 
 def static_shapes(ctx: AgentContext) -> tuple[Shape, ...]:
@@ -167,6 +176,7 @@ class CommFreeStrategy:
 
     solvers: tuple[MpcSolver, ...]  # by increasing number of disc slots
     nominal: NominalStrategy
+    cuts: frozenset[int] = frozenset()  # cut regions of the free graph (standoff refuges)
     channels: tuple[str, ...] = ()
 
     def initial_memory(self) -> CommFreeMemory:
@@ -183,19 +193,51 @@ class CommFreeStrategy:
     def decide(
         self, ctx: AgentContext, obs: Observation, memory: CommFreeMemory
     ) -> Decision[CommFreeMemory]:
-        base = self.nominal.decide(ctx, obs, memory.nominal)
         tracked = track_discs(memory.tracked, obs, ctx.mpc.hold_s, passing=memory.passing,
                               pass_hold_s=ctx.mpc.pass_hold_s)
+        if memory.standoff.retreating and not task_lost(ctx, obs) and obs.region is not None:
+            standoff, refuge = retreat_target(ctx, obs, memory.standoff)
+            mem = replace(memory, standoff=standoff)
+            if refuge is not None and tracked:  # backing off: the plan waits (no replan)
+                return self._drive(ctx, obs, mem, tracked, refuge, None, [])
+            if refuge is not None:
+                cmd = nominal_command(obs.pose, ctx.centres[refuge], ctx.nominal, ctx.bounds)
+                mem = replace(mem, active=False, warm=None, last=None, tracked=(),
+                              passing=frozenset())
+                return Decision(self._guard(ctx, obs, cmd), mem)
+            memory = mem
+        elif memory.standoff.retreating:
+            memory = replace(memory, standoff=Standoff(since_s=obs.time_s))
+        base = self.nominal.decide(ctx, obs, memory.nominal)
         progress = obs.progress
         if base.plan is not None and obs.region is not None:
             progress = start_progress(base.plan, obs.region)
         target = progress.target
-        if not tracked:
+        standoff = update_stall(memory.standoff, target, obs.pose.point, ctx.centres[target],
+                                obs.time_s)  # runs on in nominal mode: backing off and
+        if not tracked:  # coming back at the edge of the sensing disc is no progress
             mem = CommFreeMemory(False, None, memory.activations, memory.solves,
-                                 memory.failures, None, base.memory, (), frozenset())
+                                 memory.failures, None, base.memory, (), frozenset(),
+                                 standoff)
             cmd = _follow(ctx, obs, progress, memory.nominal, base.command)
-            return Decision(cmd, mem, base.plan, base.events)
-        events = list(base.events)
+            return Decision(self._guard(ctx, obs, cmd), mem, base.plan, base.events)
+        verdict = resolve(ctx, obs, standoff, self.cuts)
+        plan, events = base.plan, [*base.events, *verdict.events]
+        if verdict.plan is not None and obs.region is not None:
+            plan = verdict.plan
+            target = start_progress(plan, obs.region).target
+        mem = replace(memory, nominal=base.memory, standoff=verdict.standoff)
+        if verdict.standoff.retreating:
+            _, refuge = retreat_target(ctx, obs, verdict.standoff)
+            target = refuge if refuge is not None else target
+        return self._drive(ctx, obs, mem, tracked, target, plan, events)
+
+    def _drive(
+        self, ctx: AgentContext, obs: Observation, memory: CommFreeMemory,
+        tracked: tuple[tuple[SensedDisc, float], ...], target: int, plan: Plan | None,
+        events: list[Event],
+    ) -> Decision[CommFreeMemory]:
+        """The MPC towards region ``target`` around the tracked discs, then the guard."""
         activations = memory.activations
         if not memory.active:
             activations += 1
@@ -216,12 +258,21 @@ class CommFreeStrategy:
         if not result.status.ok:
             failures += 1
             events.append(Event("solver_failure", f"{result.status.value}: {result.message}"))
-        mem = CommFreeMemory(True, result.warm, activations, memory.solves + 1, failures,
-                             result, base.memory, tracked, passing)
+        mem = replace(memory, active=True, warm=result.warm, activations=activations,
+                      solves=memory.solves + 1, failures=failures, last=result,
+                      tracked=tracked, passing=passing)
         command = result.command
         if not (math.isfinite(command.v_mps) and math.isfinite(command.w_radps)):
-            command = type(command)(0.0, 0.0)
-        return Decision(command, mem, base.plan, tuple(events))
+            command = Command()
+        return Decision(self._guard(ctx, obs, command), mem, plan, tuple(events))
+
+    @staticmethod
+    def _guard(ctx: AgentContext, obs: Observation, cmd: Command) -> Command:
+        """No tick of motion onto a wall, out of the workspace or into a trap region."""
+        cmd = wall_stop(ctx.workspace, obs.pose, cmd, footprint_m=ctx.footprint_radius_m,
+                        dt_s=ctx.dt_s)
+        traps = ctx.task.trap_regions(obs.buchi) if obs.buchi else frozenset()
+        return trap_stop(ctx.workspace, obs.pose, cmd, traps, dt_s=ctx.dt_s)
 
 
 def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed: Any,
@@ -295,4 +346,4 @@ def make(ctx: AgentContext) -> CommFreeStrategy:
         build_mpc(mpc, ctx.bounds, max_obstacles=k, max_static=n_static, max_traps=n_traps)
         for k in DISC_TIERS
     )
-    return CommFreeStrategy(solvers, NominalStrategy())
+    return CommFreeStrategy(solvers, NominalStrategy(), cut_regions(ctx.ts))

@@ -1,0 +1,142 @@
+"""Resolving a standoff without messages: who gives way, and where to (``comm-free``).
+
+Two robots that meet head-on where there is no room to pass (a one-cell corridor, a
+door) stop in front of each other; the MPC's right-hand passing rule needs room beside
+the other robot. The rule here uses only what both robots know or sense -- the map, the
+two positions and the two names -- so both reach the same verdict without exchanging a
+word:
+
+* a **refuge** of a robot standing in region ``m``, facing a robot in region ``o``, is
+  the nearest free region (in moves, never through ``o``) that is not a cut vertex of
+  the free-region graph and is not next to ``o``: standing there blocks no way between
+  other regions, so the other robot can pass (:func:`refuge_route`); the way there only
+  enters regions whose centre is nearer to the robot than to the other one (it backs
+  off, never squeezes past);
+* the robot with the *shorter* way to its refuge gives way; equal lengths: the robot
+  whose name is larger (:func:`gives_way`). Both compute both lengths from the same
+  sensed positions, so exactly one of them gives way.
+
+The robot that gives way first tries a global replan with the other robot's region
+masked (another door); if that is infeasible or keeps the same way, it backs into its
+refuge along :func:`refuge_route` (which never enters a trap region of its Büchi set),
+waits there until the other robot is no longer in its way, and replans.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Callable, Sequence
+
+from ltlfleet.geometry import Point
+from ltlfleet.world import TransitionSystem
+
+__all__ = ["Side", "cut_regions", "gives_way", "my_side", "refuge_route"]
+
+
+def cut_regions(ts: TransitionSystem) -> frozenset[int]:
+    """The free regions whose removal disconnects the free-region graph (cut vertices).
+
+    Tarjan's low-link algorithm, iterative; moves are taken as undirected.
+    """
+    n = ts.num_regions
+    free = [ts.is_free(i) for i in range(n)]
+    nbrs = [[int(j) for j in ts.neighbours(i) if free[int(j)] and int(j) != i]
+            for i in range(n)]
+    disc = [-1] * n
+    low = [0] * n
+    cuts: set[int] = set()
+    clock = 0
+    for root in range(n):
+        if not free[root] or disc[root] >= 0:
+            continue
+        disc[root] = low[root] = clock
+        clock += 1
+        children = 0
+        stack: list[tuple[int, int, int]] = [(root, -1, 0)]
+        while stack:
+            v, parent, k = stack[-1]
+            if k < len(nbrs[v]):
+                stack[-1] = (v, parent, k + 1)
+                w = nbrs[v][k]
+                if disc[w] < 0:
+                    disc[w] = low[w] = clock
+                    clock += 1
+                    if v == root:
+                        children += 1
+                    stack.append((w, v, 0))
+                elif w != parent:
+                    low[v] = min(low[v], disc[w])
+                continue
+            stack.pop()
+            if parent >= 0:
+                low[parent] = min(low[parent], low[v])
+                if parent != root and low[v] >= disc[parent]:
+                    cuts.add(parent)
+        if children > 1:
+            cuts.add(root)
+    return frozenset(cuts)
+
+
+def refuge_route(
+    ts: TransitionSystem, here: int, other: int, cuts: frozenset[int],
+    allowed: Callable[[int, int], bool] = lambda _a, _b: True,
+) -> tuple[int, ...] | None:
+    """The regions from ``here`` (excluded) to the nearest refuge facing a robot in
+    ``other``; () when ``here`` is one, None when there is none.
+
+    Breadth-first over free regions, never entering ``other``; a refuge is not in
+    ``cuts`` and not a neighbour of ``other``. ``allowed(a, b)`` may veto the move
+    a -> b (e.g. it would enter a trap region of the robot's Büchi set).
+    """
+    near_other = {int(j) for j in ts.neighbours(other)} | {other}
+    prev: dict[int, int] = {here: here}
+    queue = deque([here])
+    while queue:
+        v = queue.popleft()
+        if v not in cuts and v not in near_other:
+            route: list[int] = []
+            while v != here:
+                route.append(v)
+                v = prev[v]
+            return tuple(reversed(route))
+        for w in (int(j) for j in ts.neighbours(v)):
+            if w not in prev and w != other and ts.is_free(w) and allowed(v, w):
+                prev[w] = v
+                queue.append(w)
+    return None
+
+
+def route_length(route: tuple[int, ...] | None) -> float:
+    """Moves of a refuge route; inf when there is none."""
+    return float("inf") if route is None else float(len(route))
+
+
+Side = tuple[str, int, Point]
+"""A robot of a standoff: (name, region, position)."""
+
+
+def my_side(centres: Sequence[Point], me: Point, other: Point) -> Callable[[int, int], bool]:
+    """Moves into regions whose centre is nearer to ``me`` than to ``other`` (backing off
+    never passes the other robot, also when both stand in one region)."""
+    return lambda _a, b: centres[b].distance_to(me) < centres[b].distance_to(other)
+
+
+def gives_way(
+    ts: TransitionSystem, cuts: frozenset[int], centres: Sequence[Point], me: Side,
+    other: Side,
+) -> bool:
+    """Whether the robot ``me`` gives way to ``other`` (each ``(name, region, position)``).
+
+    The one with the shorter way to a refuge gives way; ties: the larger name. Both
+    robots evaluate this on the same (name, region) pairs, so exactly one gives way.
+    The Büchi sets are not used here (the other robot's is unknown): the lengths are
+    those of the map alone, and the robot that gives way then looks for a route its
+    own task allows.
+    """
+    mine = route_length(refuge_route(ts, me[1], other[1], cuts,
+                                     my_side(centres, me[2], other[2])))
+    theirs = route_length(refuge_route(ts, other[1], me[1], cuts,
+                                       my_side(centres, other[2], me[2])))
+    if mine != theirs:
+        return mine < theirs
+    return me[0] > other[0]

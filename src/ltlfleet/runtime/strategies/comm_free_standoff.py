@@ -1,0 +1,180 @@
+"""The ``comm-free`` standoff rule, per tick: notice a standoff, give way, back off, resume.
+
+The MPC stops a robot in front of another that it cannot pass (a one-cell corridor, a
+door); the other one is stopped by the same MPC. A robot is *stalled* when its distance
+to the centre of its target region has not fallen by :data:`PROGRESS_M` for
+:data:`STALL_S` seconds (the clock restarts when the target changes). A stalled robot
+that senses another robot within :data:`RANGE_M` applies
+:func:`ltlfleet.coordination.standoff.gives_way` to the nearest one (both sides reach
+the same verdict from the map, the two positions and the two names, no messages):
+
+* the robot that keeps its way goes on (its MPC waits until the way is clear);
+* the robot that gives way replans with the other robot's region masked; if that plan
+  heads elsewhere (another door), it takes it. Otherwise it backs into its refuge
+  (:func:`~ltlfleet.coordination.standoff.refuge_route`, never through a trap region
+  of its Büchi set), waits there until the other robot is out of sight, out of its way,
+  or :data:`WAIT_S` have passed, and then replans from where it stands.
+
+Events: ``conflict`` when it gives way (with whom, and how).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from ltlfleet.coordination.standoff import gives_way, my_side, refuge_route
+from ltlfleet.errors import InfeasibleTaskError
+from ltlfleet.geometry import Point
+from ltlfleet.planning import Plan, optimal_plan
+from ltlfleet.runtime.strategies import AgentContext, Event, Observation, SensedDisc
+
+__all__ = ["PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Standoff", "Verdict", "resolve",
+           "retreat_target", "update_stall"]
+
+STALL_S = 3.0
+"""Seconds without progress towards the target that make a robot stalled."""
+PROGRESS_M = 0.05
+"""Progress: the distance to the target's centre fell by this much."""
+RANGE_M = 1.6
+"""Only a robot this close (centre to centre) can be the other side of a standoff."""
+AWAY_MPS = 0.05
+"""A robot moving away from this one this fast is already making way."""
+WAIT_S = 20.0
+"""The longest wait in a refuge before replanning anyway."""
+
+
+@dataclass(frozen=True, slots=True)
+class Standoff:
+    """The standoff part of the comm-free memory."""
+
+    target: int | None = None
+    best_m: float = math.inf
+    since_s: float = 0.0
+    retreat: tuple[int, ...] = ()  # regions still to enter on the way to the refuge
+    refuge: int | None = None  # set while backing off or waiting in the refuge
+    other: str = ""
+    wait_until_s: float = -math.inf
+
+    @property
+    def retreating(self) -> bool:
+        return self.refuge is not None
+
+
+@dataclass(frozen=True, slots=True)
+class Verdict:
+    """What :func:`resolve` decided: a plan around the other robot, or a retreat."""
+
+    standoff: Standoff
+    plan: Plan | None = None
+    events: tuple[Event, ...] = ()
+
+
+def update_stall(s: Standoff, target: int, here: Point, goal: Point, now_s: float) -> Standoff:
+    """The stall clock after this tick (restarts on a new target or on progress)."""
+    dist = here.distance_to(goal)
+    if s.target != target or dist < s.best_m - PROGRESS_M:
+        return replace(s, target=target, best_m=dist, since_s=now_s)
+    return s
+
+
+def _nearest_robot(obs: Observation) -> SensedDisc | None:
+    here = obs.pose.point
+    near = [d for d in obs.robots if d.position.distance_to(here) <= RANGE_M]
+    return min(near, key=lambda d: d.position.distance_to(here)) if near else None
+
+
+def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[int]) -> Verdict:
+    """Apply the rule if the robot is stalled facing a robot; otherwise change nothing."""
+    if obs.time_s - s.since_s < STALL_S or obs.region is None or not obs.buchi:
+        return Verdict(s)
+    other = _nearest_robot(obs)
+    if other is None:
+        return Verdict(s)
+    ws = ctx.workspace
+    o = ws.region_index_at(other.position)
+    if o is None:
+        return Verdict(s)
+    fresh = replace(s, since_s=obs.time_s, best_m=math.inf)  # judge again after STALL_S
+    if _making_way(obs.pose.point, other):  # it gives way already: wait for it
+        return Verdict(fresh)
+    me = (ctx.name, obs.region, obs.pose.point)
+    if not gives_way(ctx.ts, cuts, ctx.centres, me, (other.name, o, other.position)):
+        return Verdict(fresh)
+    plan = _masked_plan(ctx, obs, o)
+    if plan is not None:
+        ev = Event("conflict", f"standoff with {other.name}: replanned around "
+                   f"{ctx.ts.names[o]}")
+        return Verdict(fresh, plan, (ev,))
+    route = _safe_route(ctx, obs, o, other.position, cuts)
+    if not route:
+        ev = Event("hold", f"standoff with {other.name}: no refuge, waiting")
+        return Verdict(fresh, None, (ev,))
+    names = ",".join(ctx.ts.names[r] for r in route)
+    ev = Event("conflict", f"standoff with {other.name}: backing off via {names}")
+    return Verdict(replace(fresh, retreat=route, refuge=route[-1], other=other.name,
+                           wait_until_s=math.inf), None, (ev,))
+
+
+def _making_way(here: Point, other: SensedDisc) -> bool:
+    """Whether the other robot moves away from this one (at :data:`AWAY_MPS` or more)."""
+    dx, dy = other.position.x_m - here.x_m, other.position.y_m - here.y_m
+    dist = math.hypot(dx, dy)
+    if dist == 0.0:
+        return False
+    return (other.vx_mps * dx + other.vy_mps * dy) / dist >= AWAY_MPS
+
+
+def _masked_plan(ctx: AgentContext, obs: Observation, o: int) -> Plan | None:
+    """The plan with the other robot's region masked, if it heads somewhere else."""
+    region = obs.region
+    assert region is not None
+    if o == region:
+        return None
+    try:
+        plan = optimal_plan(ctx.task, region, obs.buchi, gamma=ctx.gamma,
+                            blocked=frozenset({o}), robot=ctx.name)
+    except InfeasibleTaskError:
+        return None
+    return plan if o not in plan.prefix + plan.suffix else None
+
+
+def _safe_route(ctx: AgentContext, obs: Observation, o: int, there: Point,
+                cuts: frozenset[int]) -> tuple[int, ...] | None:
+    """The refuge route, if every region on it keeps the task satisfiable."""
+    region = obs.region
+    assert region is not None
+    traps = ctx.task.trap_regions(obs.buchi)
+    side = my_side(ctx.centres, obs.pose.point, there)
+    route = refuge_route(ctx.ts, region, o, cuts, lambda a, b: b not in traps and side(a, b))
+    if not route:
+        return route
+    buchi = obs.buchi
+    for r in route:
+        buchi = ctx.task.advance(buchi, r)
+        if not ctx.task.potential(r, buchi) < math.inf:
+            return None
+    return route
+
+
+def retreat_target(ctx: AgentContext, obs: Observation, s: Standoff) -> tuple[Standoff, int | None]:
+    """The region to drive to while backing off (None: the retreat is over, replan).
+
+    Regions of the route are dropped as they are entered; in the refuge the robot waits
+    until the other robot is farther than :data:`RANGE_M` (or out of sight), at most
+    :data:`WAIT_S` after arriving.
+    """
+    route = s.retreat
+    while route and obs.region == route[0]:
+        route = route[1:]
+    s = replace(s, retreat=route)
+    if route:
+        return s, route[0]
+    if s.wait_until_s == math.inf:
+        s = replace(s, wait_until_s=obs.time_s + WAIT_S)
+    here = obs.pose.point
+    near = [d for d in obs.robots if d.name == s.other
+            and d.position.distance_to(here) <= RANGE_M]
+    if near and obs.time_s < s.wait_until_s:
+        return s, s.refuge
+    return Standoff(since_s=obs.time_s), None

@@ -49,6 +49,7 @@ from ltlfleet.control.sampling_tree import LocalTreeResult, TreeContext, grow_lo
 from ltlfleet.control.steering import end_pose
 from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts, outranks
 from ltlfleet.coordination.motion import detour_point, safety_stop, upcoming_regions, wall_stop
+from ltlfleet.coordination.people import person_conflicts
 from ltlfleet.coordination.progress import remaining_plan_cost_m
 from ltlfleet.coordination.trajectory import clip_to_disc, path_regions
 from ltlfleet.dynamics import Command
@@ -70,6 +71,7 @@ _OFF_BRANCH_M = 0.05  # abandon a branch when this far from where replay puts us
 _PAUSE_LIMIT_S = 3.0  # abandon a branch whose replay the safety stop paused this long
 _VIA_MARGIN_M = 0.03  # extra clearance asked of the straight line from a leaf to the plan
 _VIA_REACHED_M = 0.1  # the region-centre detour counts as done within this
+PERSON_HORIZON_S = 4.0  # a sensed person's path is predicted this far (at most)
 
 
 @dataclass(frozen=True, slots=True)
@@ -151,6 +153,20 @@ class LocalCommStrategy:
                 for s in mem.branch[k:]]
 
     @staticmethod
+    def _people(ctx: AgentContext, obs: Observation, me: LocalTrajectory) -> list[Conflict]:
+        """Sensed people in the way of ``me`` (coordination.people): they outrank me."""
+        people = [(d.name, MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps,
+                                      d.vy_mps)) for d in obs.people]
+        if not people:
+            return []
+        lc = ctx.local_comm
+        return list(person_conflicts(
+            ctx.workspace, me, people, sensing_radius_m=ctx.sensing_radius_m,
+            step_m=lc.trajectory_step_m, horizon_s=PERSON_HORIZON_S,
+            near_m=ctx.footprint_radius_m + lc.stop_distance_m + lc.safe_radius_m,
+        ))
+
+    @staticmethod
     def _received(obs: Observation) -> list[LocalTrajectory]:
         out = []
         for m in obs.messages:
@@ -222,7 +238,7 @@ class LocalCommStrategy:
             mem = replace(mem, via=None)
         path = ([mem.via] if mem.via is not None else []) + self._plan_path(ctx, progress)
         me = self._trajectory(ctx, obs, path, mem, "plan")
-        higher = self._higher(ctx, me, mem, received)
+        higher = [*self._higher(ctx, me, mem, received), *self._people(ctx, obs, me)]
         if higher:
             return self._yield(ctx, obs, mem, higher, events)
         mem = replace(mem, mode="plan", yielding_to=frozenset(), waiting=False)

@@ -1,0 +1,78 @@
+"""People as conflicts: ``local-comm`` replans when it senses a person in its way.
+
+A person broadcasts nothing, but the paper's robots replan "whenever obstacles are
+detected" (section III-B; section V's experiment has the human as an unknown moving
+obstacle). :func:`person_conflicts` gives a sensed person the same form as a
+neighbour's broadcast: its *predicted* local trajectory (constant velocity from where
+it is sensed, every ``step_m``, until it leaves the robot's sensing disc or for
+``horizon_s``; a person standing still is its position), and the regions it passes.
+A person in conflict (a common region with the robot's own local trajectory) always
+outranks the robot -- it does not yield -- so the robot runs Algorithm 1 around the
+common regions and replans, as for a higher-priority robot.
+
+A person walking away from the robot is not in its way: only people whose distance to
+the robot is falling (closing speed above ``closing_mps``) or who stand within
+``near_m`` of it count.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from ltlfleet.coordination.conflicts import Conflict, conflict_regions
+from ltlfleet.coordination.messages import LocalTrajectory
+from ltlfleet.coordination.trajectory import path_regions
+from ltlfleet.geometry import MovingDisc, Point
+from ltlfleet.world.regions import Workspace
+
+__all__ = ["person_conflicts", "person_trajectory"]
+
+
+def person_trajectory(
+    ws: Workspace, name: str, person: MovingDisc, here: Point, *, sensing_radius_m: float,
+    step_m: float, horizon_s: float, time_s: float = 0.0,
+) -> LocalTrajectory | None:
+    """The person's predicted local trajectory, as a broadcast it cannot make itself
+    (None when no point of it lies in a region). Potential ``-inf``: it outranks every
+    robot.
+    """
+    speed = math.hypot(person.vx_mps, person.vy_mps)
+    pts = [Point(person.x_m, person.y_m)]
+    if speed > 1e-6:
+        dt = step_m / speed
+        for k in range(1, max(1, math.ceil(horizon_s / dt)) + 1):
+            p = person.centre_at(k * dt)
+            pts.append(p)
+            if p.distance_to(here) > sensing_radius_m:
+                break
+    inside = [p for p in pts if ws.region_index_at(p) is not None]
+    if not inside:
+        return None
+    regions = path_regions(ws, inside)
+    names = tuple(ws.regions[r].name for r in regions)
+    return LocalTrajectory(name, time_s, 0, tuple((p.x_m, p.y_m) for p in pts), names,
+                           -math.inf, "plan")
+
+
+def person_conflicts(
+    ws: Workspace, me: LocalTrajectory, people: Sequence[tuple[str, MovingDisc]], *,
+    sensing_radius_m: float, step_m: float, horizon_s: float, closing_mps: float = 0.05,
+    near_m: float = 0.0,
+) -> tuple[Conflict, ...]:
+    """Conflicts of the robot's trajectory ``me`` with the sensed people in its way."""
+    hx, hy = me.position
+    here = Point(hx, hy)
+    out = []
+    for name, d in people:
+        dx, dy = d.x_m - hx, d.y_m - hy
+        dist = math.hypot(dx, dy)
+        closing = -(d.vx_mps * dx + d.vy_mps * dy) / dist if dist > 0 else 0.0
+        if closing < closing_mps and dist - d.radius_m > near_m:
+            continue
+        traj = person_trajectory(ws, name, d, here, sensing_radius_m=sensing_radius_m,
+                                 step_m=step_m, horizon_s=horizon_s, time_s=me.time_s)
+        common = frozenset() if traj is None else conflict_regions(me, traj)
+        if traj is not None and common:
+            out.append(Conflict(name, common, traj))
+    return tuple(sorted(out, key=lambda c: c.other))

@@ -29,8 +29,9 @@ class LocalTrajectory:
 
     ``points`` are (x, y) in metres, ``points[0]`` the robot's position at ``time_s``;
     ``regions`` the region names the path visits, ``regions[0]`` the current one;
-    ``potential_m`` the robot's V_P(region, B) (metres to a self-reachable accepting
-    product state; inf when none); ``mode`` what the path is: the global plan, a local
+    ``potential_m`` the robot's priority quantity D, the remaining cost of its plan to
+    its next accepting visit (inf when the task is lost; ``-inf`` for a sensed person,
+    which outranks every robot); ``mode`` what the path is: the global plan, a local
     branch of Algorithm 1, or holding still; ``seq`` counts the sender's messages;
     ``yields_to`` names robots the sender currently defers to whatever the priority
     rule says (it was blocked by them for too long; see the priority module);

@@ -1,32 +1,34 @@
 """The priority hierarchy that orders the robots of a conflict.
 
-Rule: a robot with a *smaller aged potential* ``V_P - AGING_MPS * waited_s`` has the
-higher priority: V_P is the remaining potential (metres to its next self-reachable
-accepting product state, broadcast in ``potential_m``) and ``waited_s`` the time the
-robot has spent yielding or holding since it last reached an accepting state. Equal
-keys are broken by robot name (lexicographically smaller wins); an infinite potential
-(the task is lost) ranks below every finite one. Ageing is what keeps a robot that
-keeps losing (same task phase as a faster neighbour) from starving.
-The higher-priority robot of a conflict keeps its plan; the others plan around the
-conflict regions (``O_conf``).
+Rule: a robot with a *smaller aged key* ``D - AGING_MPS * waited_s`` has the higher
+priority: D is the remaining cost of the robot's own plan to its next accepting visit
+(:func:`ltlfleet.coordination.progress.remaining_plan_cost_m`, broadcast in
+``potential_m``) and ``waited_s`` the time the robot has spent yielding or holding since
+it last reached an accepting state. Equal keys are broken by robot name
+(lexicographically smaller wins); an infinite D (the task is lost) ranks below every
+finite one, and a sensed person (``potential_m = -inf``, :mod:`ltlfleet.coordination.people`)
+above every robot. Ageing is what keeps a robot that keeps losing (same task phase as
+a faster neighbour) from starving. The higher-priority robot of a conflict keeps its
+plan; the others plan around the conflict regions (``O_conf``).
 
 Why nobody waits forever (docs/coordination.md has the long form):
 
-1. At any instant the key ``(aged potential, name)`` is a strict total order on the
-   robots (names are unique), computed by both sides from the same broadcast data, so
-   in a conflict exactly one side yields, and "i waits for j waits for i" cannot
-   happen: waiting only ever points down the order, which has no cycles.
-2. The top robot of every group of mutually conflicting robots never yields. It
-   follows its optimal plan, along which V_P strictly decreases with every region
-   entered (each product move has positive length) until it reaches an accepting
-   state -- which is progress on its task. So each conflict is either left behind
-   (the top robot moves on, its local trajectory no longer meets the others') or
-   ends with the top robot making task progress.
+1. At any instant the key ``(aged D, name)`` is a strict total order on the robots
+   (names are unique), computed by both sides from the same broadcast data, so in a
+   conflict exactly one side yields, and "i waits for j waits for i" cannot happen:
+   waiting only ever points down the order, which has no cycles.
+2. The top robot of every group of mutually conflicting robots never yields. It keeps
+   its plan, along which D falls by the (positive) cost of every move until it reaches
+   its accepting region -- which is progress on its task -- so its key only falls while
+   it is on top. (The potential V_P does not have this property: the optimal plan may
+   head for a farther accepting state, and V_P rises on the way; the counterexample is
+   in tests/coordination/test_progress.py.) So each conflict is either left behind (the
+   top robot moves on, its local trajectory no longer meets the others') or ends with
+   the top robot making task progress.
 3. No robot waits forever: while it yields its key falls at AGING_MPS per second,
-   while a robot that makes progress resets its ``waited_s`` on acceptance and its
-   potential then jumps to its next cycle's length; so a waiting robot's key
-   eventually drops below its neighbours' and it becomes the top robot, which
-   (by 2) then makes progress itself.
+   while a robot that makes progress resets its ``waited_s`` on acceptance and its D
+   then jumps to its next lap's length; so a waiting robot's key eventually drops below
+   its neighbours' and it becomes the top robot, which (by 2) then makes progress itself.
 4. Yielding robots move away (Algorithm 1) or hold still; the safety stop of a robot
    keeping its plan only pauses it while a yielding robot is within reach, and that
    robot's tree moves it out of the higher robot's local trajectory.

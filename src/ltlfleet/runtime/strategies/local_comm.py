@@ -9,8 +9,9 @@ Every tick the robot (section III-A of the paper):
 2. decodes what its neighbours N_i(t) sent (the agent delivers only messages of
    robots it senses) and detects conflicts: common regions of the two trajectories;
 3. orders each conflict with :mod:`ltlfleet.coordination.priority` (smaller remaining
-   potential first, ties by name; both sides compare the messages they exchanged, so
-   they agree). With no higher-priority conflict it keeps its plan (nominal control);
+   plan cost D first, ties by name; both sides compare the messages they exchanged, so
+   they agree), and adds the sensed people in its way (:mod:`ltlfleet.coordination.people`:
+   they outrank every robot). With no higher-priority conflict it keeps its plan;
 4. otherwise it yields: the conflict regions (the regions its trajectory shares with
    higher-priority neighbours' trajectories) are O_conf, Algorithm 1
    (:func:`~ltlfleet.control.sampling_tree.grow_local_tree`) grows a tree to a leaf

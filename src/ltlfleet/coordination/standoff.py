@@ -11,7 +11,8 @@ word:
   the free-region graph and is not next to ``o``: standing there blocks no way between
   other regions, so the other robot can pass (:func:`refuge_route`); the way there only
   enters regions whose centre is nearer to the robot than to the other one (it backs
-  off, never squeezes past);
+  off, never squeezes past), and of equally near refuges it takes the one farthest
+  from the other robot's line of travel (:func:`off_its_line`: out of its way);
 * the robot with the *shorter* way to its refuge gives way; equal lengths: the robot
   whose name is larger (:func:`gives_way`). Both compute both lengths from the same
   sensed positions, so exactly one of them gives way.
@@ -24,13 +25,13 @@ waits there until the other robot is no longer in its way, and replans.
 
 from __future__ import annotations
 
-from collections import deque
+import math
 from collections.abc import Callable, Sequence
 
 from ltlfleet.geometry import Point
 from ltlfleet.world import TransitionSystem
 
-__all__ = ["Side", "cut_regions", "gives_way", "my_side", "refuge_route"]
+__all__ = ["Side", "cut_regions", "gives_way", "my_side", "off_its_line", "refuge_route"]
 
 
 def cut_regions(ts: TransitionSystem) -> frozenset[int]:
@@ -80,30 +81,49 @@ def cut_regions(ts: TransitionSystem) -> frozenset[int]:
 def refuge_route(
     ts: TransitionSystem, here: int, other: int, cuts: frozenset[int],
     allowed: Callable[[int, int], bool] = lambda _a, _b: True,
+    score: Callable[[int], float] = lambda _r: 0.0,
 ) -> tuple[int, ...] | None:
     """The regions from ``here`` (excluded) to the nearest refuge facing a robot in
     ``other``; () when ``here`` is one, None when there is none.
 
     Breadth-first over free regions, never entering ``other``; a refuge is not in
     ``cuts`` and not a neighbour of ``other``. ``allowed(a, b)`` may veto the move
-    a -> b (e.g. it would enter a trap region of the robot's Büchi set).
+    a -> b (e.g. it would enter a trap region of the robot's Büchi set). Of the refuges
+    equally near, the one of highest ``score`` wins (ties: the first found).
     """
     near_other = {int(j) for j in ts.neighbours(other)} | {other}
     prev: dict[int, int] = {here: here}
-    queue = deque([here])
-    while queue:
-        v = queue.popleft()
-        if v not in cuts and v not in near_other:
+    layer = [here]
+    while layer:
+        found = [v for v in layer if v not in cuts and v not in near_other]
+        if found:
+            v = max(found, key=score)  # max keeps the first of equal scores
             route: list[int] = []
             while v != here:
                 route.append(v)
                 v = prev[v]
             return tuple(reversed(route))
-        for w in (int(j) for j in ts.neighbours(v)):
-            if w not in prev and w != other and ts.is_free(w) and allowed(v, w):
-                prev[w] = v
-                queue.append(w)
+        nxt: list[int] = []
+        for v in layer:
+            for w in (int(j) for j in ts.neighbours(v)):
+                if w not in prev and w != other and ts.is_free(w) and allowed(v, w):
+                    prev[w] = v
+                    nxt.append(w)
+        layer = nxt
     return None
+
+
+def off_its_line(centres: Sequence[Point], me: Point, other: Point, vx_mps: float,
+                 vy_mps: float) -> Callable[[int], float]:
+    """Score of a refuge: how far its centre lies from the other robot's line of travel
+    (its velocity, or the direction towards this robot when it stands still)."""
+    speed = math.hypot(vx_mps, vy_mps)
+    if speed >= 0.05:
+        ux, uy = vx_mps / speed, vy_mps / speed
+    else:
+        d = max(me.distance_to(other), 1e-9)
+        ux, uy = (me.x_m - other.x_m) / d, (me.y_m - other.y_m) / d
+    return lambda r: abs((centres[r].x_m - other.x_m) * uy - (centres[r].y_m - other.y_m) * ux)
 
 
 def route_length(route: tuple[int, ...] | None) -> float:

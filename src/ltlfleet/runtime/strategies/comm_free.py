@@ -105,13 +105,15 @@ def _nearest(shapes: tuple[Shape, ...], p: Point, reach_m: float, k: int) -> tup
 def mpc_problem_for(
     ctx: AgentContext, obs: Observation, target: int, *, max_sensed: int = MAX_SENSED,
     max_static: int = MAX_STATIC, max_traps: int = MAX_TRAPS,
-    discs: tuple[SensedDisc, ...] | None = None,
+    discs: tuple[SensedDisc, ...] | None = None, goal: Point | None = None,
 ) -> MpcProblem:
     """The instance of eq. (3) for this robot and tick, X_des = region ``target``.
 
     Only the nearest sensed discs, static shapes and trap regions that the robot could
     reach within the horizon (plus a metre) fill the solver's fixed slots. ``discs``
-    replaces the sensed robots and people (e.g. with recently lost ones added).
+    replaces the sensed robots and people (e.g. with recently lost ones added); ``goal``
+    replaces the centre of X_des as the tracked point (a detour through a shared edge),
+    without the terminal condition.
     """
     p = obs.pose.point
     reach = ctx.bounds.v_max_mps * ctx.mpc.horizon_s + 1.0
@@ -129,9 +131,11 @@ def mpc_problem_for(
     robots = tuple(m for m, d in zip(moving, sensed, strict=False) if d.kind == "robot")
     passing = passing_point(obs.pose, ctx.centres[target], robots, passing_rule(ctx),
                             workspace=ctx.workspace.bounds, static=static, traps=near_traps)
+    aim = ctx.centres[target] if goal is None else goal
+    passing = passing if goal is None else None
     return MpcProblem(
-        target=ctx.centres[target] if passing is None else passing,
-        target_region=region.shape if passing is None else None,
+        target=aim if passing is None else passing,
+        target_region=region.shape if passing is None and goal is None else None,
         moving=moving,
         static=static,
         traps=near_traps,
@@ -196,7 +200,11 @@ class CommFreeStrategy:
         tracked = track_discs(memory.tracked, obs, ctx.mpc.hold_s, passing=memory.passing,
                               pass_hold_s=ctx.mpc.pass_hold_s)
         if memory.standoff.retreating and not task_lost(ctx, obs) and obs.region is not None:
-            standoff, refuge = retreat_target(ctx, obs, memory.standoff)
+            plan_target = obs.progress.target
+            standoff, refuge = retreat_target(
+                ctx, obs, memory.standoff,
+                lambda d: bool(discs_in_the_way(ctx, obs.pose, plan_target, (d,))),
+            )
             mem = replace(memory, standoff=standoff)
             if refuge is not None and tracked:  # backing off: the plan waits (no replan)
                 return self._drive(ctx, obs, mem, tracked, refuge, None, [])
@@ -251,8 +259,11 @@ class CommFreeStrategy:
         passing = discs_in_the_way(ctx, obs.pose, target, discs)
         solver = self.solver_for(len(discs))
         lay = solver.layout
+        via = detour_point(ctx.workspace, obs.pose.point, obs.region, target,
+                           ctx.centres[target], footprint_m=ctx.footprint_radius_m,
+                           margin_m=DETOUR_MARGIN_M)
         problem = mpc_problem_for(ctx, obs, target, discs=discs, max_sensed=lay.max_obstacles,
-                                  max_static=lay.max_static, max_traps=lay.max_traps)
+                                  max_static=lay.max_static, max_traps=lay.max_traps, goal=via)
         result = solver.solve(obs.pose, problem, memory.warm if memory.active else None)
         failures = memory.failures
         if not result.status.ok:

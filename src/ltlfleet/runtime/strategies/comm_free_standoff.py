@@ -21,9 +21,10 @@ Events: ``conflict`` when it gives way (with whom, and how).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
-from ltlfleet.coordination.standoff import gives_way, my_side, refuge_route
+from ltlfleet.coordination.standoff import gives_way, my_side, off_its_line, refuge_route
 from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import Point
 from ltlfleet.planning import Plan, optimal_plan
@@ -106,13 +107,14 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
         ev = Event("conflict", f"standoff with {other.name}: replanned around "
                    f"{ctx.ts.names[o]}")
         return Verdict(fresh, plan, (ev,))
-    route = _safe_route(ctx, obs, o, other.position, cuts)
-    if not route:
+    route = _safe_route(ctx, obs, o, other, cuts)
+    if route is None:
         ev = Event("hold", f"standoff with {other.name}: no refuge, waiting")
         return Verdict(fresh, None, (ev,))
-    names = ",".join(ctx.ts.names[r] for r in route)
+    names = ",".join(ctx.ts.names[r] for r in route) or "none (out of its way here)"
     ev = Event("conflict", f"standoff with {other.name}: backing off via {names}")
-    return Verdict(replace(fresh, retreat=route, refuge=route[-1], other=other.name,
+    refuge = route[-1] if route else obs.region
+    return Verdict(replace(fresh, retreat=route, refuge=refuge, other=other.name,
                            wait_until_s=math.inf), None, (ev,))
 
 
@@ -139,14 +141,17 @@ def _masked_plan(ctx: AgentContext, obs: Observation, o: int) -> Plan | None:
     return plan if o not in plan.prefix + plan.suffix else None
 
 
-def _safe_route(ctx: AgentContext, obs: Observation, o: int, there: Point,
+def _safe_route(ctx: AgentContext, obs: Observation, o: int, other: SensedDisc,
                 cuts: frozenset[int]) -> tuple[int, ...] | None:
     """The refuge route, if every region on it keeps the task satisfiable."""
     region = obs.region
     assert region is not None
     traps = ctx.task.trap_regions(obs.buchi)
-    side = my_side(ctx.centres, obs.pose.point, there)
-    route = refuge_route(ctx.ts, region, o, cuts, lambda a, b: b not in traps and side(a, b))
+    here = obs.pose.point
+    side = my_side(ctx.centres, here, other.position)
+    score = off_its_line(ctx.centres, here, other.position, other.vx_mps, other.vy_mps)
+    route = refuge_route(ctx.ts, region, o, cuts, lambda a, b: b not in traps and side(a, b),
+                         score)
     if not route:
         return route
     buchi = obs.buchi
@@ -157,12 +162,15 @@ def _safe_route(ctx: AgentContext, obs: Observation, o: int, there: Point,
     return route
 
 
-def retreat_target(ctx: AgentContext, obs: Observation, s: Standoff) -> tuple[Standoff, int | None]:
+def retreat_target(
+    ctx: AgentContext, obs: Observation, s: Standoff,
+    in_the_way: Callable[[SensedDisc], bool] = lambda _d: True,
+) -> tuple[Standoff, int | None]:
     """The region to drive to while backing off (None: the retreat is over, replan).
 
     Regions of the route are dropped as they are entered; in the refuge the robot waits
-    until the other robot is farther than :data:`RANGE_M` (or out of sight), at most
-    :data:`WAIT_S` after arriving.
+    while the other robot is within :data:`RANGE_M` and ``in_the_way`` (of its plan), at
+    most :data:`WAIT_S` after arriving.
     """
     route = s.retreat
     while route and obs.region == route[0]:
@@ -174,7 +182,7 @@ def retreat_target(ctx: AgentContext, obs: Observation, s: Standoff) -> tuple[St
         s = replace(s, wait_until_s=obs.time_s + WAIT_S)
     here = obs.pose.point
     near = [d for d in obs.robots if d.name == s.other
-            and d.position.distance_to(here) <= RANGE_M]
+            and d.position.distance_to(here) <= RANGE_M and in_the_way(d)]
     if near and obs.time_s < s.wait_until_s:
         return s, s.refuge
     return Standoff(since_s=obs.time_s), None

@@ -20,7 +20,7 @@ import ltlfleet.runtime.strategies.local_comm as lc
 from ltlfleet.control.sampling_tree import LocalTreeResult, TreeContext, retrack
 from ltlfleet.coordination import LocalTrajectory
 from ltlfleet.geometry import Pose
-from ltlfleet.io.scenario import load_scenario
+from ltlfleet.io.scenario import load_scenario, parse_scenario_text
 from ltlfleet.runtime import codec
 from ltlfleet.runtime.bus import InProcessBus
 from ltlfleet.runtime.runner import RunResult
@@ -228,3 +228,18 @@ def test_the_run_seed_drives_the_sampling_trees() -> None:
     assert any(e.kind == "replan" for e in first.events)  # a tree was grown
     assert np.array_equal(first.trace.robots, again.trace.robots)
     assert not np.array_equal(first.trace.robots, other.trace.robots)
+
+
+def test_local_comm_yields_to_a_person_in_its_way_and_keeps_patrolling() -> None:
+    """A walker coming down the corridor towards the robot is a conflict (people outrank
+    robots, coordination.people): the robot runs Algorithm 1 around the walker's regions
+    and replans instead of standing in its way. Nominal hits the walker here."""
+    from runtime.test_comm_free import CORRIDOR
+
+    res = run_scenario(parse_scenario_text(CORRIDOR), strategy="local-comm")
+    yields = [e for e in res.events if e.kind == "conflict" and "walker" in e.detail]
+    assert yields and yields[0].detail.startswith("yield to walker")
+    (st,) = res.stats
+    assert res.collisions == 0
+    assert st.min_dist_human_m > 0.2 + 0.25
+    assert st.suffix_cycles >= 1

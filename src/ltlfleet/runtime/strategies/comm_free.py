@@ -15,6 +15,16 @@ symmetry without communication: a robot in the way makes the MPC track a point b
 it on the right, and a robot being passed is held in view for ``pass_hold_s`` at its
 last position so the nominal controller does not undo the sidestep (docs/mpc.md).
 
+Where the passing rule has no room (a one-cell corridor, a door), the message-free
+standoff rule of :mod:`ltlfleet.runtime.strategies.comm_free_standoff` decides which
+robot gives way (a replan with the other's region masked, or backing into a refuge).
+Every command, MPC or nominal, then passes the guard: no tick of forward motion onto a
+static obstacle or blocked region, out of the workspace, or into a trap region of the
+current Büchi set (:func:`~ltlfleet.coordination.motion.wall_stop`,
+:func:`~ltlfleet.coordination.motion.trap_stop`). Between polygon regions whose centre
+line cuts a blocked region, the robot (nominal or MPC) aims through their shared edge
+(:func:`~ltlfleet.coordination.motion.detour_point`).
+
 Deviations from the route (the MPC may push the robot into a region off its plan) are
 handled as by the nominal strategy: replan from the current (region, Büchi set).
 

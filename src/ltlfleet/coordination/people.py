@@ -26,7 +26,7 @@ from ltlfleet.coordination.trajectory import path_regions
 from ltlfleet.geometry import MovingDisc, Point
 from ltlfleet.world.regions import Workspace
 
-__all__ = ["person_conflicts", "person_trajectory"]
+__all__ = ["crossing_ahead", "person_conflicts", "person_trajectory"]
 
 
 def person_trajectory(
@@ -76,3 +76,30 @@ def person_conflicts(
         if traj is not None and common:
             out.append(Conflict(name, common, traj))
     return tuple(sorted(out, key=lambda c: c.other))
+
+
+def _segment_distance(p: Point, a: Point, b: Point) -> float:
+    dx, dy = b.x_m - a.x_m, b.y_m - a.y_m
+    n2 = dx * dx + dy * dy
+    t = 0.0 if n2 == 0.0 else max(0.0, min(1.0, ((p.x_m - a.x_m) * dx + (p.y_m - a.y_m) * dy) / n2))
+    return p.distance_to(Point(a.x_m + t * dx, a.y_m + t * dy))
+
+
+def crossing_ahead(
+    here: Point, goal: Point, person: MovingDisc, *, way_m: float, keep_m: float,
+    horizon_s: float, dt_s: float = 0.1,
+) -> bool:
+    """Whether a person will cross the robot's way ``here -> goal`` without coming at it.
+
+    True when the person's constant-velocity prediction over ``horizon_s`` comes within
+    ``way_m`` of the segment but never within ``keep_m`` of ``here``: the robot can let
+    them pass by waiting where it is (turned towards its goal), instead of backing off
+    and turning round again (``comm-free``).
+    """
+    crosses = False
+    for k in range(max(1, math.ceil(horizon_s / dt_s)) + 1):
+        c = person.centre_at(k * dt_s)
+        if c.distance_to(here) < keep_m:
+            return False
+        crosses = crosses or _segment_distance(c, here, goal) < way_m
+    return crosses

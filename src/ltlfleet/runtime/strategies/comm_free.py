@@ -54,6 +54,7 @@ from ltlfleet.control.nominal import (
     start_progress,
 )
 from ltlfleet.coordination.motion import detour_point, trap_stop, wall_stop
+from ltlfleet.coordination.people import crossing_ahead
 from ltlfleet.coordination.standoff import cut_regions
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Box, Point, Pose, Shape
@@ -80,6 +81,7 @@ DISC_TIERS = (1, 2, MAX_SENSED)
 MAX_STATIC = 4
 MAX_TRAPS = 4
 DETOUR_MARGIN_M = 0.03  # clearance asked of the straight line to the next waypoint
+LET_PASS_KEEP_M = 0.35  # a crossing person this far from the footprint: wait, no MPC
 
 
 @dataclass(frozen=True, slots=True)
@@ -248,6 +250,11 @@ class CommFreeStrategy:
         if verdict.standoff.retreating:
             _, refuge = retreat_target(ctx, obs, verdict.standoff)
             target = refuge if refuge is not None else target
+        elif _let_pass(ctx, obs, tracked, target):  # a person crossing ahead: wait, aimed
+            goal = ctx.centres[target]
+            turn = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds).w_radps
+            mem = replace(mem, active=False, warm=None, last=None, tracked=tracked)
+            return Decision(Command(0.0, turn), mem, plan, tuple(events))
         return self._drive(ctx, obs, mem, tracked, target, plan, events)
 
     def _drive(
@@ -296,17 +303,47 @@ class CommFreeStrategy:
         return trap_stop(ctx.workspace, obs.pose, cmd, traps, dt_s=ctx.dt_s)
 
 
+def _let_pass(ctx: AgentContext, obs: Observation,
+              tracked: tuple[tuple[SensedDisc, float], ...], target: int) -> bool:
+    """Whether every sensed disc is a person who will cross the way to ``target`` without
+    coming at the robot (:func:`~ltlfleet.coordination.people.crossing_ahead`): then the
+    robot waits, turned towards its goal, rather than backing off and turning round."""
+    here, goal = obs.pose.point, ctx.centres[target]
+    if not tracked or any(d.kind != "person" for d, _ in tracked):
+        return False
+    r = ctx.footprint_radius_m
+    return all(
+        crossing_ahead(here, goal, MovingDisc(d.position.x_m, d.position.y_m, d.radius_m,
+                                              d.vx_mps, d.vy_mps),
+                       way_m=r + d.radius_m + ctx.mpc.clearance_m,
+                       keep_m=r + d.radius_m + LET_PASS_KEEP_M, horizon_s=ctx.mpc.horizon_s)
+        for d, seen in tracked if seen == obs.time_s
+    ) and any(seen == obs.time_s for _, seen in tracked)
+
+
 def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed: Any,
             command: Command) -> Command:
     """The nominal ``command``, unless the straight line to its waypoint cuts through an
-    obstacle or blocked region: then towards the :func:`detour_point` (polygon regions)."""
-    if obs.region is None or task_lost(ctx, obs) or progress.stays:
+    obstacle or blocked region: then towards the :func:`detour_point` (polygon regions).
+
+    A robot whose centre clipped the route region it came from (a diagonal passes the
+    corner of two other cells) drives on to its target when it can move there from where
+    it is, instead of turning back to the region it left (which repeats the clip: a robot
+    turning round on a corner for a whole run, warehouse_obstacles.yaml).
+    """
+    region = obs.region
+    if region is None or task_lost(ctx, obs) or progress.stays:
         return command
     was = passed if isinstance(passed, int) else None
     goal, _ = nominal_waypoint(progress, obs.pose, ctx.centres, ctx.nominal, was)
-    via = detour_point(ctx.workspace, obs.pose.point, obs.region, progress.target, goal,
+    on = progress.stepped_back and ctx.ts.move_cost(region, progress.target) < math.inf
+    if on:
+        goal = ctx.centres[progress.target]
+    via = detour_point(ctx.workspace, obs.pose.point, region, progress.target, goal,
                        footprint_m=ctx.footprint_radius_m, margin_m=DETOUR_MARGIN_M)
-    return command if via is None else nominal_command(obs.pose, via, ctx.nominal, ctx.bounds)
+    if via is None and not on:
+        return command
+    return nominal_command(obs.pose, via or goal, ctx.nominal, ctx.bounds)
 
 
 def track_discs(

@@ -236,11 +236,13 @@ class CommFreeStrategy:
         standoff = update_stall(memory.standoff, target, obs.pose.point, ctx.centres[target],
                                 obs.time_s)  # runs on in nominal mode: backing off and
         if not tracked:  # coming back at the edge of the sensing disc is no progress
-            mem = CommFreeMemory(False, None, memory.activations, memory.solves,
-                                 memory.failures, None, base.memory, (), frozenset(),
-                                 standoff)
+            mem = replace(memory, active=False, warm=None, last=None, nominal=base.memory,
+                          tracked=(), passing=frozenset(), standoff=standoff)
             cmd = _follow(ctx, obs, progress, memory.nominal, base.command)
-            return Decision(self._guard(ctx, obs, cmd), mem, base.plan, base.events)
+            safe = self._guard(ctx, obs, cmd)
+            if safe.v_mps == 0.0 and cmd.v_mps != 0.0:  # the straight line is barred:
+                safe = self._guard(ctx, obs, base.command)  # via the region's centre
+            return Decision(safe, mem, base.plan, base.events)
         verdict = resolve(ctx, obs, standoff, self.cuts)
         plan, events = base.plan, [*base.events, *verdict.events]
         if verdict.plan is not None and obs.region is not None:
@@ -326,17 +328,21 @@ def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed:
     """The nominal ``command``, unless the straight line to its waypoint cuts through an
     obstacle or blocked region: then towards the :func:`detour_point` (polygon regions).
 
-    A robot whose centre clipped the route region it came from (a diagonal passes the
-    corner of two other cells) drives on to its target when it can move there from where
-    it is, instead of turning back to the region it left (which repeats the clip: a robot
-    turning round on a corner for a whole run, warehouse_obstacles.yaml).
+    Where the robot can move to its target from the region it is in, it aims at the
+    target's centre straight away (as local-comm does), not first at the centre of its
+    own region: after the MPC pushed it back across a boundary, or its centre clipped the
+    route region it came from (a diagonal passes the corner of two other cells), the
+    nominal waypoint sends it back to a centre it has passed and it turns round on the
+    spot, again after every encounter (warehouse_obstacles.yaml: rosie1 spent most of a
+    run turning on a corner and completed no cycle in 120 s). If the guard bars the
+    straight line, the caller falls back to the nominal waypoint.
     """
     region = obs.region
     if region is None or task_lost(ctx, obs) or progress.stays:
         return command
     was = passed if isinstance(passed, int) else None
     goal, _ = nominal_waypoint(progress, obs.pose, ctx.centres, ctx.nominal, was)
-    on = progress.stepped_back and ctx.ts.move_cost(region, progress.target) < math.inf
+    on = ctx.ts.move_cost(region, progress.target) < math.inf
     if on:
         goal = ctx.centres[progress.target]
     via = detour_point(ctx.workspace, obs.pose.point, region, progress.target, goal,

@@ -15,6 +15,16 @@ symmetry without communication: a robot in the way makes the MPC track a point b
 it on the right, and a robot being passed is held in view for ``pass_hold_s`` at its
 last position so the nominal controller does not undo the sidestep (docs/mpc.md).
 
+Where the passing rule has no room (a one-cell corridor, a door), the message-free
+standoff rule of :mod:`ltlfleet.runtime.strategies.comm_free_standoff` decides which
+robot gives way (a replan with the other's region masked, or backing into a refuge).
+Every command, MPC or nominal, then passes the guard: no tick of forward motion onto a
+static obstacle or blocked region, out of the workspace, or into a trap region of the
+current Büchi set (:func:`~ltlfleet.coordination.motion.wall_stop`,
+:func:`~ltlfleet.coordination.motion.trap_stop`). Between polygon regions whose centre
+line cuts a blocked region, the robot (nominal or MPC) aims through their shared edge
+(:func:`~ltlfleet.coordination.motion.detour_point`).
+
 Deviations from the route (the MPC may push the robot into a region off its plan) are
 handled as by the nominal strategy: replan from the current (region, Büchi set).
 
@@ -24,7 +34,7 @@ The solver is built once per robot in :func:`make`; the memory carries the warm 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ltlfleet.control.mpc import (
@@ -37,8 +47,18 @@ from ltlfleet.control.mpc import (
 )
 from ltlfleet.control.mpc_passing import PassingRule, in_the_way, passing_point
 from ltlfleet.control.mpc_problem import shape_distance
-from ltlfleet.control.nominal import start_progress
+from ltlfleet.control.nominal import (
+    PlanProgress,
+    nominal_command,
+    nominal_waypoint,
+    start_progress,
+)
+from ltlfleet.coordination.motion import detour_point, trap_stop, wall_stop
+from ltlfleet.coordination.people import crossing_ahead
+from ltlfleet.coordination.standoff import cut_regions
+from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Box, Point, Pose, Shape
+from ltlfleet.planning import Plan
 from ltlfleet.runtime.strategies import (
     AgentContext,
     Decision,
@@ -46,7 +66,13 @@ from ltlfleet.runtime.strategies import (
     Observation,
     SensedDisc,
 )
-from ltlfleet.runtime.strategies.nominal import NominalStrategy
+from ltlfleet.runtime.strategies.comm_free_standoff import (
+    Standoff,
+    resolve,
+    retreat_target,
+    update_stall,
+)
+from ltlfleet.runtime.strategies.nominal import NominalStrategy, task_lost
 
 __all__ = ["CommFreeMemory", "CommFreeStrategy", "make", "mpc_problem_for", "static_shapes"]
 
@@ -54,6 +80,8 @@ MAX_SENSED = 4
 DISC_TIERS = (1, 2, MAX_SENSED)
 MAX_STATIC = 4
 MAX_TRAPS = 4
+DETOUR_MARGIN_M = 0.03  # clearance asked of the straight line to the next waypoint
+LET_PASS_KEEP_M = 0.35  # a crossing person this far from the footprint: wait, no MPC
 
 
 @dataclass(frozen=True, slots=True)
@@ -70,6 +98,7 @@ class CommFreeMemory:
     nominal: Any = None
     tracked: tuple[tuple[SensedDisc, float], ...] = ()
     passing: frozenset[str] = frozenset()
+    standoff: Standoff = field(default_factory=Standoff)
 
 
 def static_shapes(ctx: AgentContext) -> tuple[Shape, ...]:
@@ -88,13 +117,15 @@ def _nearest(shapes: tuple[Shape, ...], p: Point, reach_m: float, k: int) -> tup
 def mpc_problem_for(
     ctx: AgentContext, obs: Observation, target: int, *, max_sensed: int = MAX_SENSED,
     max_static: int = MAX_STATIC, max_traps: int = MAX_TRAPS,
-    discs: tuple[SensedDisc, ...] | None = None,
+    discs: tuple[SensedDisc, ...] | None = None, goal: Point | None = None,
 ) -> MpcProblem:
     """The instance of eq. (3) for this robot and tick, X_des = region ``target``.
 
     Only the nearest sensed discs, static shapes and trap regions that the robot could
     reach within the horizon (plus a metre) fill the solver's fixed slots. ``discs``
-    replaces the sensed robots and people (e.g. with recently lost ones added).
+    replaces the sensed robots and people (e.g. with recently lost ones added); ``goal``
+    replaces the centre of X_des as the tracked point (a detour through a shared edge),
+    without the terminal condition.
     """
     p = obs.pose.point
     reach = ctx.bounds.v_max_mps * ctx.mpc.horizon_s + 1.0
@@ -112,9 +143,11 @@ def mpc_problem_for(
     robots = tuple(m for m, d in zip(moving, sensed, strict=False) if d.kind == "robot")
     passing = passing_point(obs.pose, ctx.centres[target], robots, passing_rule(ctx),
                             workspace=ctx.workspace.bounds, static=static, traps=near_traps)
+    aim = ctx.centres[target] if goal is None else goal
+    passing = passing if goal is None else None
     return MpcProblem(
-        target=ctx.centres[target] if passing is None else passing,
-        target_region=region.shape if passing is None else None,
+        target=aim if passing is None else passing,
+        target_region=region.shape if passing is None and goal is None else None,
         moving=moving,
         static=static,
         traps=near_traps,
@@ -159,6 +192,7 @@ class CommFreeStrategy:
 
     solvers: tuple[MpcSolver, ...]  # by increasing number of disc slots
     nominal: NominalStrategy
+    cuts: frozenset[int] = frozenset()  # cut regions of the free graph (standoff refuges)
     channels: tuple[str, ...] = ()
 
     def initial_memory(self) -> CommFreeMemory:
@@ -175,17 +209,62 @@ class CommFreeStrategy:
     def decide(
         self, ctx: AgentContext, obs: Observation, memory: CommFreeMemory
     ) -> Decision[CommFreeMemory]:
-        base = self.nominal.decide(ctx, obs, memory.nominal)
         tracked = track_discs(memory.tracked, obs, ctx.mpc.hold_s, passing=memory.passing,
                               pass_hold_s=ctx.mpc.pass_hold_s)
-        if not tracked:
-            mem = CommFreeMemory(False, None, memory.activations, memory.solves,
-                                 memory.failures, None, base.memory, (), frozenset())
-            return Decision(base.command, mem, base.plan, base.events)
-        target = obs.progress.target
+        if memory.standoff.retreating and not task_lost(ctx, obs) and obs.region is not None:
+            plan_target = obs.progress.target
+            standoff, refuge = retreat_target(
+                ctx, obs, memory.standoff,
+                lambda d: bool(discs_in_the_way(ctx, obs.pose, plan_target, (d,))),
+            )
+            mem = replace(memory, standoff=standoff)
+            if refuge is not None and tracked:  # backing off: the plan waits (no replan)
+                return self._drive(ctx, obs, mem, tracked, refuge, None, [])
+            if refuge is not None:
+                cmd = nominal_command(obs.pose, ctx.centres[refuge], ctx.nominal, ctx.bounds)
+                mem = replace(mem, active=False, warm=None, last=None, tracked=(),
+                              passing=frozenset())
+                return Decision(self._guard(ctx, obs, cmd), mem)
+            memory = mem
+        elif memory.standoff.retreating:
+            memory = replace(memory, standoff=Standoff(since_s=obs.time_s))
+        base = self.nominal.decide(ctx, obs, memory.nominal)
+        progress = obs.progress
         if base.plan is not None and obs.region is not None:
-            target = start_progress(base.plan, obs.region).target
-        events = list(base.events)
+            progress = start_progress(base.plan, obs.region)
+        target = progress.target
+        standoff = update_stall(memory.standoff, target, obs.pose.point, ctx.centres[target],
+                                obs.time_s)  # runs on in nominal mode: backing off and
+        if not tracked:  # coming back at the edge of the sensing disc is no progress
+            mem = replace(memory, active=False, warm=None, last=None, nominal=base.memory,
+                          tracked=(), passing=frozenset(), standoff=standoff)
+            cmd = _follow(ctx, obs, progress, memory.nominal, base.command)
+            safe = self._guard(ctx, obs, cmd)
+            if safe.v_mps == 0.0 and cmd.v_mps != 0.0:  # the straight line is barred:
+                safe = self._guard(ctx, obs, base.command)  # via the region's centre
+            return Decision(safe, mem, base.plan, base.events)
+        verdict = resolve(ctx, obs, standoff, self.cuts)
+        plan, events = base.plan, [*base.events, *verdict.events]
+        if verdict.plan is not None and obs.region is not None:
+            plan = verdict.plan
+            target = start_progress(plan, obs.region).target
+        mem = replace(memory, nominal=base.memory, standoff=verdict.standoff)
+        if verdict.standoff.retreating:
+            _, refuge = retreat_target(ctx, obs, verdict.standoff)
+            target = refuge if refuge is not None else target
+        elif _let_pass(ctx, obs, tracked, target):  # a person crossing ahead: wait, aimed
+            goal = ctx.centres[target]
+            turn = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds).w_radps
+            mem = replace(mem, active=False, warm=None, last=None, tracked=tracked)
+            return Decision(Command(0.0, turn), mem, plan, tuple(events))
+        return self._drive(ctx, obs, mem, tracked, target, plan, events)
+
+    def _drive(
+        self, ctx: AgentContext, obs: Observation, memory: CommFreeMemory,
+        tracked: tuple[tuple[SensedDisc, float], ...], target: int, plan: Plan | None,
+        events: list[Event],
+    ) -> Decision[CommFreeMemory]:
+        """The MPC towards region ``target`` around the tracked discs, then the guard."""
         activations = memory.activations
         if not memory.active:
             activations += 1
@@ -199,19 +278,78 @@ class CommFreeStrategy:
         passing = discs_in_the_way(ctx, obs.pose, target, discs)
         solver = self.solver_for(len(discs))
         lay = solver.layout
+        via = detour_point(ctx.workspace, obs.pose.point, obs.region, target,
+                           ctx.centres[target], footprint_m=ctx.footprint_radius_m,
+                           margin_m=DETOUR_MARGIN_M)
         problem = mpc_problem_for(ctx, obs, target, discs=discs, max_sensed=lay.max_obstacles,
-                                  max_static=lay.max_static, max_traps=lay.max_traps)
+                                  max_static=lay.max_static, max_traps=lay.max_traps, goal=via)
         result = solver.solve(obs.pose, problem, memory.warm if memory.active else None)
         failures = memory.failures
         if not result.status.ok:
             failures += 1
             events.append(Event("solver_failure", f"{result.status.value}: {result.message}"))
-        mem = CommFreeMemory(True, result.warm, activations, memory.solves + 1, failures,
-                             result, base.memory, tracked, passing)
+        mem = replace(memory, active=True, warm=result.warm, activations=activations,
+                      solves=memory.solves + 1, failures=failures, last=result,
+                      tracked=tracked, passing=passing)
         command = result.command
         if not (math.isfinite(command.v_mps) and math.isfinite(command.w_radps)):
-            command = type(command)(0.0, 0.0)
-        return Decision(command, mem, base.plan, tuple(events))
+            command = Command()
+        return Decision(self._guard(ctx, obs, command), mem, plan, tuple(events))
+
+    @staticmethod
+    def _guard(ctx: AgentContext, obs: Observation, cmd: Command) -> Command:
+        """No tick of motion onto a wall, out of the workspace or into a trap region."""
+        cmd = wall_stop(ctx.workspace, obs.pose, cmd, footprint_m=ctx.footprint_radius_m,
+                        dt_s=ctx.dt_s)
+        traps = ctx.task.trap_regions(obs.buchi) if obs.buchi else frozenset()
+        return trap_stop(ctx.workspace, obs.pose, cmd, traps, dt_s=ctx.dt_s)
+
+
+def _let_pass(ctx: AgentContext, obs: Observation,
+              tracked: tuple[tuple[SensedDisc, float], ...], target: int) -> bool:
+    """Whether every sensed disc is a person who will cross the way to ``target`` without
+    coming at the robot (:func:`~ltlfleet.coordination.people.crossing_ahead`): then the
+    robot waits, turned towards its goal, rather than backing off and turning round."""
+    here, goal = obs.pose.point, ctx.centres[target]
+    if not tracked or any(d.kind != "person" for d, _ in tracked):
+        return False
+    r = ctx.footprint_radius_m
+    return all(
+        crossing_ahead(here, goal, MovingDisc(d.position.x_m, d.position.y_m, d.radius_m,
+                                              d.vx_mps, d.vy_mps),
+                       way_m=r + d.radius_m + ctx.mpc.clearance_m,
+                       keep_m=r + d.radius_m + LET_PASS_KEEP_M, horizon_s=ctx.mpc.horizon_s)
+        for d, seen in tracked if seen == obs.time_s
+    ) and any(seen == obs.time_s for _, seen in tracked)
+
+
+def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed: Any,
+            command: Command) -> Command:
+    """The nominal ``command``, unless the straight line to its waypoint cuts through an
+    obstacle or blocked region: then towards the :func:`detour_point` (polygon regions).
+
+    Where the robot can move to its target from the region it is in, it aims at the
+    target's centre straight away (as local-comm does), not first at the centre of its
+    own region: after the MPC pushed it back across a boundary, or its centre clipped the
+    route region it came from (a diagonal passes the corner of two other cells), the
+    nominal waypoint sends it back to a centre it has passed and it turns round on the
+    spot, again after every encounter (warehouse_obstacles.yaml: rosie1 spent most of a
+    run turning on a corner and completed no cycle in 120 s). If the guard bars the
+    straight line, the caller falls back to the nominal waypoint.
+    """
+    region = obs.region
+    if region is None or task_lost(ctx, obs) or progress.stays:
+        return command
+    was = passed if isinstance(passed, int) else None
+    goal, _ = nominal_waypoint(progress, obs.pose, ctx.centres, ctx.nominal, was)
+    on = ctx.ts.move_cost(region, progress.target) < math.inf
+    if on:
+        goal = ctx.centres[progress.target]
+    via = detour_point(ctx.workspace, obs.pose.point, region, progress.target, goal,
+                       footprint_m=ctx.footprint_radius_m, margin_m=DETOUR_MARGIN_M)
+    if via is None and not on:
+        return command
+    return nominal_command(obs.pose, via or goal, ctx.nominal, ctx.bounds)
 
 
 def track_discs(
@@ -272,4 +410,4 @@ def make(ctx: AgentContext) -> CommFreeStrategy:
         build_mpc(mpc, ctx.bounds, max_obstacles=k, max_static=n_static, max_traps=n_traps)
         for k in DISC_TIERS
     )
-    return CommFreeStrategy(solvers, NominalStrategy())
+    return CommFreeStrategy(solvers, NominalStrategy(), cut_regions(ctx.ts))

@@ -9,8 +9,9 @@ Every tick the robot (section III-A of the paper):
 2. decodes what its neighbours N_i(t) sent (the agent delivers only messages of
    robots it senses) and detects conflicts: common regions of the two trajectories;
 3. orders each conflict with :mod:`ltlfleet.coordination.priority` (smaller remaining
-   potential first, ties by name; both sides compare the messages they exchanged, so
-   they agree). With no higher-priority conflict it keeps its plan (nominal control);
+   plan cost D first, ties by name; both sides compare the messages they exchanged, so
+   they agree), and adds the sensed people in its way (:mod:`ltlfleet.coordination.people`:
+   they outrank every robot). With no higher-priority conflict it keeps its plan;
 4. otherwise it yields: the conflict regions (the regions its trajectory shares with
    higher-priority neighbours' trajectories) are O_conf, Algorithm 1
    (:func:`~ltlfleet.control.sampling_tree.grow_local_tree`) grows a tree to a leaf
@@ -48,7 +49,9 @@ from ltlfleet.control.nominal import PlanProgress, nominal_command, start_progre
 from ltlfleet.control.sampling_tree import LocalTreeResult, TreeContext, grow_local_tree
 from ltlfleet.control.steering import end_pose
 from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts, outranks
-from ltlfleet.coordination.motion import entry_point, safety_stop, upcoming_regions, wall_stop
+from ltlfleet.coordination.motion import detour_point, safety_stop, upcoming_regions, wall_stop
+from ltlfleet.coordination.people import person_conflicts
+from ltlfleet.coordination.progress import remaining_plan_cost_m
 from ltlfleet.coordination.trajectory import clip_to_disc, path_regions
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import FormatError, InfeasibleTaskError
@@ -69,6 +72,7 @@ _OFF_BRANCH_M = 0.05  # abandon a branch when this far from where replay puts us
 _PAUSE_LIMIT_S = 3.0  # abandon a branch whose replay the safety stop paused this long
 _VIA_MARGIN_M = 0.03  # extra clearance asked of the straight line from a leaf to the plan
 _VIA_REACHED_M = 0.1  # the region-centre detour counts as done within this
+PERSON_HORIZON_S = 4.0  # a sensed person's path is predicted this far (at most)
 
 
 @dataclass(frozen=True, slots=True)
@@ -123,16 +127,18 @@ class LocalCommStrategy:
 
     def _trajectory(
         self, ctx: AgentContext, obs: Observation, path: list[Point], mem: LocalCommMemory,
-        mode: Literal["plan", "local", "hold"],
+        mode: Literal["plan", "local", "hold"], progress: PlanProgress | None = None,
     ) -> LocalTrajectory:
+        """The broadcast; ``progress`` is the plan being installed this tick, if any."""
         here = obs.pose.point
         pts = clip_to_disc(
             [here, *path], here, ctx.sensing_radius_m, ctx.local_comm.trajectory_step_m
         )
         regions = path_regions(ctx.workspace, pts)  # non-empty: decide() checked obs.region
         names = tuple(ctx.workspace.regions[r].name for r in regions)
-        pot = (
-            ctx.task.potential(obs.region, obs.buchi) if obs.region is not None else math.inf
+        pot = (  # the priority quantity: it falls with every region entered along the plan
+            remaining_plan_cost_m(progress or obs.progress, ctx.ts)
+            if obs.region is not None and not mem.lost else math.inf
         )
         defer = tuple(sorted(mem.defer_to)) if obs.time_s < mem.defer_until_s else ()
         return LocalTrajectory(
@@ -146,6 +152,20 @@ class LocalCommStrategy:
     def _branch_path(self, mem: LocalCommMemory, k: int, tau_s: float) -> list[Point]:
         return [end_pose(s.start, s.command.v_mps, s.command.w_radps, tau_s).point
                 for s in mem.branch[k:]]
+
+    @staticmethod
+    def _people(ctx: AgentContext, obs: Observation, me: LocalTrajectory) -> list[Conflict]:
+        """Sensed people in the way of ``me`` (coordination.people): they outrank me."""
+        people = [(d.name, MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps,
+                                      d.vy_mps)) for d in obs.people]
+        if not people:
+            return []
+        lc = ctx.local_comm
+        return list(person_conflicts(
+            ctx.workspace, me, people, sensing_radius_m=ctx.sensing_radius_m,
+            step_m=lc.trajectory_step_m, horizon_s=PERSON_HORIZON_S,
+            near_m=ctx.footprint_radius_m + lc.stop_distance_m + lc.safe_radius_m,
+        ))
 
     @staticmethod
     def _received(obs: Observation) -> list[LocalTrajectory]:
@@ -208,16 +228,18 @@ class LocalCommStrategy:
                 progress = start_progress(plan, obs.region)  # type: ignore[arg-type]
                 events = (*events, Event("deviation", "off route: replanned"))
         if plan is not None or mem.via is None:  # is the straight line to the target clear?
-            via = entry_point(
-                ctx.workspace, obs.pose.point, obs.region, ctx.centres[progress.target],
-                footprint_m=ctx.footprint_radius_m, margin_m=_VIA_MARGIN_M,
+            via = detour_point(
+                ctx.workspace, obs.pose.point, obs.region, progress.target,
+                ctx.centres[progress.target], footprint_m=ctx.footprint_radius_m,
+                margin_m=_VIA_MARGIN_M,
             )
             mem = replace(mem, via=via)
-        if mem.via is not None and obs.pose.point.distance_to(mem.via) <= _VIA_REACHED_M:
+        reached = max(_VIA_REACHED_M, ctx.nominal.arrive_radius_m)  # the follower stops there
+        if mem.via is not None and obs.pose.point.distance_to(mem.via) <= reached:
             mem = replace(mem, via=None)
         path = ([mem.via] if mem.via is not None else []) + self._plan_path(ctx, progress)
         me = self._trajectory(ctx, obs, path, mem, "plan")
-        higher = self._higher(ctx, me, mem, received)
+        higher = [*self._higher(ctx, me, mem, received), *self._people(ctx, obs, me)]
         if higher:
             return self._yield(ctx, obs, mem, higher, events)
         mem = replace(mem, mode="plan", yielding_to=frozenset(), waiting=False)
@@ -396,9 +418,11 @@ class LocalCommStrategy:
         path: list[Point], mode: Literal["plan", "local", "hold"], plan: Plan | None,
         events: tuple[Event, ...],
     ) -> Decision[LocalCommMemory]:
-        msg = self._trajectory(ctx, obs, path, mem, mode)
-        # age: time spent yielding or holding since the last accepting state
-        waited = 0.0 if msg.potential_m == 0.0 else mem.waited_s + (
+        fresh = None if plan is None or obs.region is None else start_progress(plan, obs.region)
+        msg = self._trajectory(ctx, obs, path, mem, mode, fresh)
+        # age: time spent yielding or holding since the last accepting state (V_P = 0)
+        accepting = obs.region is not None and ctx.task.potential(obs.region, obs.buchi) == 0.0
+        waited = 0.0 if accepting else mem.waited_s + (
             ctx.dt_s if mode != "plan" or cmd == _STOP else 0.0
         )
         mem = replace(mem, last_sent=msg, waited_s=waited)

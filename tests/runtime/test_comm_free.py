@@ -56,8 +56,8 @@ def _count(res: RunResult, kind: str) -> int:
 
 
 def test_nominal_collides_with_the_person_in_the_corridor() -> None:
-    """The baseline: following the plan blindly walks into the person."""
-    assert _run(CORRIDOR, "nominal").collisions > 0
+    """The baseline: following the plan blindly (no shield) walks into the person."""
+    assert _run(CORRIDOR + "shield: {enabled: false}\n", "nominal").collisions > 0
 
 
 def test_comm_free_dodges_the_person_and_keeps_patrolling() -> None:

@@ -2,7 +2,8 @@
 
 Writes ``DIR/report.json`` (schema: docs/report.md), ``DIR/trajectories.png`` and, with
 ``--animate``, ``DIR/trajectories.gif``. ``--strategy`` overrides the scenario's
-strategy, ``--duration`` and ``--seed`` its duration and seed. The exit status is 0
+strategy, ``--duration`` and ``--seed`` its duration and seed, ``--shield on|off``
+its ``shield.enabled`` (off: the unshielded baseline). The exit status is 0
 when the run completed, whatever it measured (read the report for that).
 """
 
@@ -45,6 +46,10 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "--strategy", default=None, metavar="NAME",
         help="override the scenario's strategy: " + ", ".join(sorted(STRATEGIES)),
+    )  # fmt: skip
+    p.add_argument(
+        "--shield", choices=("on", "off"), default=None,
+        help="safety shield on every robot (default: the scenario's shield.enabled, on)",
     )  # fmt: skip
     p.add_argument("--animate", action="store_true", help="also write trajectories.gif")
     p.add_argument("--quiet", action="store_true", help="no progress bar or table")
@@ -128,8 +133,16 @@ def execute(
     return result, report, png
 
 
+def with_shield(scenario: Scenario, choice: str | None) -> Scenario:
+    """The scenario with ``shield.enabled`` set from ``--shield on|off`` (None: unchanged)."""
+    if choice is None:
+        return scenario
+    shield = scenario.shield.model_copy(update={"enabled": choice == "on"})
+    return scenario.model_copy(update={"shield": shield})
+
+
 def _handler(args: argparse.Namespace) -> int:
-    scenario = load_scenario(args.scenario)
+    scenario = with_shield(load_scenario(args.scenario), args.shield)
     stem = scenario.name or args.scenario.stem
     out = args.out if args.out is not None else Path("ltlfleet-runs") / stem
     console = None if args.quiet else Console(stderr=True)

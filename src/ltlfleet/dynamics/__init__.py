@@ -4,8 +4,18 @@ from ltlfleet.dynamics.unicycle import (
     Command,
     MotionModel,
     UnicycleParams,
+    limit_acceleration,
     saturate,
+    speed_window,
     step_unicycle,
 )
 
-__all__ = ["Command", "MotionModel", "UnicycleParams", "saturate", "step_unicycle"]
+__all__ = [
+    "Command",
+    "MotionModel",
+    "UnicycleParams",
+    "limit_acceleration",
+    "saturate",
+    "speed_window",
+    "step_unicycle",
+]

@@ -20,6 +20,7 @@ from ltlfleet.planning.plan import Plan
 from ltlfleet.planning.product import ProductGraph, Task, compile_task, with_obstacles
 from ltlfleet.planning.replan import PlanTable, optimal_plan, plan_table, plan_value
 from ltlfleet.planning.robots import RobotPlan, compile_robot_tasks, plan_robots
+from ltlfleet.planning.traps import avoid_regions
 
 __all__ = [
     "Plan",
@@ -27,6 +28,7 @@ __all__ = [
     "ProductGraph",
     "RobotPlan",
     "Task",
+    "avoid_regions",
     "compile_robot_tasks",
     "compile_task",
     "explain_infeasible",

@@ -12,8 +12,11 @@ strategy's memory, the messages received -- and runs its strategy once per tick:
    tracked region, Büchi set and plan progress, builds the
    :class:`~ltlfleet.runtime.strategies.Observation`, asks the strategy, applies a
    replan if the strategy made one, publishes the strategy's outgoing messages on
-   ``fleet/robot/<name>/<channel>``, and returns the command and the time-stamped
-   events.
+   ``fleet/robot/<name>/<channel>``, passes the command through the safety shield
+   (:mod:`ltlfleet.control.shield`; off when ``ctx.shield.enabled`` is false), and
+   returns the shielded command and the time-stamped events. A ``shield`` event marks
+   each intervention (the first tick the shield changes the strategy's command, or
+   changes it in another way than the tick before).
 
 The agent does not care which bus it has (in-process or Zenoh): it only publishes
 bytes and drains subscriptions. It hears only its neighbours: a message whose sender
@@ -27,8 +30,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from ltlfleet.control.nominal import PlanProgress, advance_progress, start_progress
+from ltlfleet.control.shield import ShieldInput, ShieldMap, ShieldResult, shield, shield_map
 from ltlfleet.dynamics import Command
-from ltlfleet.geometry import Pose
+from ltlfleet.geometry import MovingDisc, Pose
 from ltlfleet.planning import Plan
 from ltlfleet.runtime.bus import Bus, Subscription
 from ltlfleet.runtime.strategies import (
@@ -100,6 +104,13 @@ class Agent:
             bus.subscribe(f"{TOPIC_PREFIX}/*/{ch}") for ch in strategy.channels
         ]
         self._inbox: list[Received] = []
+        self.shield: ShieldMap | None = None
+        if ctx.shield.enabled:
+            self.shield = shield_map(
+                ctx.task, ctx.workspace, ctx.bounds, ctx.footprint_radius_m, ctx.dt_s, ctx.shield
+            )
+        self.shield_action = "pass"
+        self.shield_interventions = 0
 
     @property
     def laps(self) -> int:
@@ -162,6 +173,26 @@ class Agent:
                 events.append(Event("replan"))
         for out in decision.outgoing:
             self.bus.publish(topic_for(self.ctx.name, out.channel), out.payload)
-        self.last_command = decision.command
+        command = self._shielded(pose, detections, decision.command, events)
+        self.last_command = command
         stamped = tuple(TimedEvent(time_s, self.ctx.name, e.kind, e.detail) for e in events)
-        return AgentStep(decision.command, stamped, decision.human_driven, replanned)
+        return AgentStep(command, stamped, decision.human_driven, replanned)
+
+    def _shielded(
+        self, pose: Pose, detections: Detections, command: Command, events: list[Event]
+    ) -> Command:
+        """The command after the safety shield; an event when an intervention starts."""
+        if self.shield is None:
+            return command
+        discs = tuple(
+            MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps, d.vy_mps)
+            for d in detections.robots + detections.people
+        )
+        x = ShieldInput(pose, self.last_command, self.region, self.buchi, discs)
+        res: ShieldResult = shield(self.shield, x, command)
+        if res.action != "pass":
+            self.shield_interventions += 1
+            if res.action != self.shield_action:
+                events.append(Event("shield", f"{res.action}: {res.reason}"))
+        self.shield_action = res.action
+        return res.command

@@ -133,10 +133,10 @@ def robot_parts(
     ws = sc.workspace_model()
     humans = tuple(h for h in sc.human_inputs if h.robot == spec.name)
     ctx = AgentContext(
-        spec.name, i, UnicycleParams(spec.v_max_mps, spec.w_max_radps), spec.footprint_radius_m,
+        spec.name, i, UnicycleParams(spec.v_max_mps, spec.w_max_radps, spec.a_max_mps2), spec.footprint_radius_m,
         spec.sensing_radius_m, task, ws, sc.transition_system(),
         tuple(r.centre for r in ws.regions), sc.dt_s, sc.gamma, sc.nominal, sc.mpc,
-        sc.local_comm, sc.mic, humans, sc.seed if seed is None else seed,
+        sc.local_comm, sc.mic, humans, sc.seed if seed is None else seed, sc.shield,
     )  # fmt: skip
     plan = optimal_plan(task, sc.start_region(i), gamma=sc.gamma, robot=spec.name)
     name = strategy or sc.strategy

@@ -80,7 +80,7 @@ def world_model(sc: Scenario, *, strategy: str | None = None) -> WorldSide:
             cache[spec.task] = compile_task(ts, translate(parse(spec.task)))
         task = cache[spec.task]
         start = Pose(spec.start.x_m, spec.start.y_m, spec.start.theta_rad)
-        bounds = UnicycleParams(spec.v_max_mps, spec.w_max_radps)
+        bounds = UnicycleParams(spec.v_max_mps, spec.w_max_radps, spec.a_max_mps2)
         robots.append(RobotModel(spec.name, start, bounds, spec.footprint_radius_m,
                                  spec.sensing_radius_m, task))  # fmt: skip
         plans.append(optimal_plan(task, sc.start_region(i), gamma=sc.gamma, robot=spec.name))

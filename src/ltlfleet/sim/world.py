@@ -2,7 +2,8 @@
 
 :class:`SimModel` is what does not change during a run (workspace, robot and person
 models, time step); :class:`WorldState` is the state at one tick. :func:`step_world`
-applies one command per robot (saturated to its input set, integrated exactly),
+applies one command per robot (saturated to its input set, its speed change bounded
+by ``a_max_mps2`` when the robot has one, integrated exactly),
 walks the people, and tracks each robot's region and Büchi set from the regions it
 actually enters -- the ground truth the report is computed from.
 
@@ -18,7 +19,14 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from ltlfleet.dynamics import Command, MotionModel, UnicycleParams, saturate, step_unicycle
+from ltlfleet.dynamics import (
+    Command,
+    MotionModel,
+    UnicycleParams,
+    limit_acceleration,
+    saturate,
+    step_unicycle,
+)
 from ltlfleet.geometry import Pose
 from ltlfleet.humans.walkers import PersonModel, PersonState, initial_person_state, step_person
 from ltlfleet.planning import Task
@@ -171,7 +179,7 @@ def step_world(
     entered: list[tuple[int, int]] = []
     traps: list[tuple[int, int]] = []
     for i, (state, cmd, rm) in enumerate(zip(world.robots, commands, model.robots, strict=True)):
-        u = saturate(cmd, rm.bounds)
+        u = limit_acceleration(state.command, saturate(cmd, rm.bounds), rm.bounds, dt)
         pose = model.motion(state.pose, u, dt_s=dt, params=rm.bounds)
         region = ws.region_index_at(pose.point)
         buchi = state.buchi

@@ -5,7 +5,8 @@ where it gives them). The top-level :class:`~ltlfleet.world.scenario.Scenario` h
 one of each. Each model is owned by the package that consumes it:
 ``NominalParams`` -> control.nominal, ``MpcParams`` -> control.mpc,
 ``LocalCommParams`` -> control.sampling_tree / coordination, ``MicParams`` and
-``HumanInputSpec`` -> control.mic / humans, ``RuntimeParams`` -> runtime.
+``HumanInputSpec`` -> control.mic / humans, ``ShieldParams`` -> control.shield,
+``RuntimeParams`` -> runtime.
 """
 
 from __future__ import annotations
@@ -136,6 +137,32 @@ class MicParams(_Frozen):
     guard: bool = Field(default=True, description="one-step safety guard on top of the blend")
     mode: Literal["additive", "convex"] = Field(
         default="additive", description="u_r + kappa u_h (paper) or (1-kappa) u_r + kappa u_h"
+    )
+
+
+class ShieldParams(_Frozen):
+    """The safety shield, the last step before a command is applied (docs/shield.md).
+
+    ``others_speed_max_mps`` is the guarantee's assumption on every other robot and
+    person (their speed never exceeds it); the other numbers shape the evasion, not the
+    guarantee.
+    """
+
+    enabled: bool = Field(True, description="off: commands pass unfiltered (baseline)")
+    others_speed_max_mps: float = Field(
+        0.8, gt=0, description="assumed bound on the speed of every other robot and person"
+    )
+    obstacle_margin_m: float = Field(
+        0.02, ge=0, description="kept between the footprint and static obstacles"
+    )
+    evade: bool = Field(True, description="move out of the way of bodies closing in")
+    evade_horizon_s: float = Field(2.0, gt=0, description="look-ahead of the evasion")
+    evade_step_s: float = Field(0.2, gt=0, description="time step of the evasion look-ahead")
+    evade_margin_m: float = Field(
+        0.15, ge=0, description="predicted gap to a body closing in that starts an evasion"
+    )
+    min_threat_speed_mps: float = Field(
+        0.05, ge=0, description="bodies slower than this are not evaded (only kept off)"
     )
 
 

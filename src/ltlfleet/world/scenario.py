@@ -27,6 +27,7 @@ from ltlfleet.world.config import (
     MpcParams,
     NominalParams,
     RuntimeParams,
+    ShieldParams,
     Strategy,
 )
 from ltlfleet.world.grid import grid_workspace
@@ -61,6 +62,7 @@ class Scenario(_Frozen):
     mpc: MpcParams = Field(default_factory=lambda: MpcParams.model_validate({}))
     local_comm: LocalCommParams = Field(default_factory=lambda: LocalCommParams.model_validate({}))
     mic: MicParams = Field(default_factory=lambda: MicParams.model_validate({}))
+    shield: ShieldParams = Field(default_factory=lambda: ShieldParams.model_validate({}))
     human_inputs: list[HumanInputSpec] = Field(default_factory=list)
     runtime: RuntimeParams = Field(default_factory=lambda: RuntimeParams.model_validate({}))
     gamma: float = Field(10.0, gt=0, description="suffix weight of the plan cost")

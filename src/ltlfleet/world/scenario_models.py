@@ -95,6 +95,9 @@ class RobotSpec(_Frozen):
     task: str = Field(min_length=1, description="LTL formula over region names and labels")
     v_max_mps: float = Field(0.35, gt=0)
     w_max_radps: float = Field(0.35, gt=0)
+    a_max_mps2: float | None = Field(
+        None, gt=0, description="bound on the change of linear speed (None: none)"
+    )
     footprint_radius_m: float = Field(0.15, gt=0)
     sensing_radius_m: float = Field(0.8, gt=0)
     color: str | None = None

@@ -18,8 +18,8 @@ The contract
 * :class:`AgentContext` -- fixed for the run: robot name and index, input bounds,
   footprint and sensing radii, its compiled ``Task`` (``ltlfleet.planning``), the
   ``Workspace`` and ``TransitionSystem``, region centres, ``dt_s``, ``gamma`` and the
-  typed parameter models (``nominal``, ``mpc``, ``local_comm``, ``mic``), and the
-  ``HumanInputSpec`` entries that name this robot.
+  typed parameter models (``nominal``, ``mpc``, ``local_comm``, ``mic``, ``shield``),
+  and the ``HumanInputSpec`` entries that name this robot.
 * :class:`Observation` -- this tick: ``time_s``, the robot's ``pose``, ``last_command``,
   current ``region`` (index or None), its tracked Büchi set ``buchi``, its
   ``progress`` (:class:`~ltlfleet.control.nominal.PlanProgress`, already advanced for
@@ -28,7 +28,9 @@ The contract
   only those inside its sensing radius), the ``messages`` it received from its
   neighbours since the last tick (:class:`Received`), and ``human`` -- the human
   command for this robot this tick, or None.
-* :class:`Decision` -- the ``command`` (saturated again by the simulator), the new
+* :class:`Decision` -- the ``command`` (filtered by the safety shield,
+  :mod:`ltlfleet.control.shield`, unless ``shield.enabled`` is off, then saturated
+  again by the simulator), the new
   ``memory``, optionally a new ``plan`` (a replan: the agent restarts its progress
   on it and records a ``replan`` event), ``events`` (typed :class:`Event`, time-stamped
   by the agent), ``outgoing`` messages (:class:`Outgoing`; the agent publishes them on
@@ -58,7 +60,7 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Generic, Literal, Protocol, TypeVar
 
@@ -73,6 +75,7 @@ from ltlfleet.world.config import (
     MicParams,
     MpcParams,
     NominalParams,
+    ShieldParams,
 )
 
 if TYPE_CHECKING:
@@ -119,6 +122,7 @@ EventKind = Literal[
     "agent_lost",
     "agent_rejoined",
     "veto",
+    "shield",
 ]
 
 
@@ -168,6 +172,7 @@ class AgentContext:
     mic: MicParams
     human_inputs: tuple[HumanInputSpec, ...] = ()
     seed: int = 0  # the run's seed; a strategy that samples derives its generators from it
+    shield: ShieldParams = field(default_factory=lambda: ShieldParams.model_validate({}))
 
 
 @dataclass(frozen=True, slots=True)

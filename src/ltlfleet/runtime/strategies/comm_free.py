@@ -39,6 +39,7 @@ from ltlfleet.control.mpc_passing import PassingRule, in_the_way, passing_point
 from ltlfleet.control.mpc_problem import shape_distance
 from ltlfleet.control.nominal import start_progress
 from ltlfleet.geometry import Box, Point, Pose, Shape
+from ltlfleet.planning import avoid_regions
 from ltlfleet.runtime.strategies import (
     AgentContext,
     Decision,
@@ -104,8 +105,8 @@ def mpc_problem_for(
         MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps, d.vy_mps)
         for d in sensed[:max_sensed]
     )
-    traps_idx = sorted(ctx.task.trap_regions(obs.buchi)) if obs.buchi else []
-    traps = tuple(ctx.workspace.regions[i].shape for i in traps_idx if i != target)
+    traps_idx = sorted(avoid_regions(ctx.task, obs.buchi, obs.region)) if obs.buchi else []
+    traps = tuple(ctx.workspace.regions[i].shape for i in traps_idx)
     region = ctx.workspace.regions[target]
     static = _nearest(static_shapes(ctx), p, reach, max_static)
     near_traps = _nearest(traps, p, reach, max_traps)

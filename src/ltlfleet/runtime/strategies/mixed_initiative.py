@@ -30,6 +30,7 @@ from ltlfleet.dynamics import Command
 from ltlfleet.errors import ScenarioError
 from ltlfleet.geometry import MovingDisc
 from ltlfleet.humans.inputs import Takeover, is_input, update_takeover
+from ltlfleet.planning import avoid_regions
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation, Strategy
 from ltlfleet.runtime.strategies.human_sources import static_shapes
 
@@ -51,15 +52,15 @@ class MicMemory(Generic[M]):
 def surroundings(ctx: AgentContext, obs: Observation) -> Surroundings:
     """What the guard must keep clear of, for this robot and tick.
 
-    The robot's own region is left out of the trap regions: it has been entered already
-    and the Büchi set accounts for it (staying inside is not a new entry).
+    The trap regions are :func:`ltlfleet.planning.avoid_regions` (the one rule the
+    shield and the MPC use too).
     """
     discs: tuple[Obstacle, ...] = tuple(
         MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps, d.vy_mps)
         for d in obs.robots + obs.people
     )
     ws = ctx.workspace
-    traps = ctx.task.trap_regions(obs.buchi) - ({obs.region} if obs.region is not None else set())
+    traps = avoid_regions(ctx.task, obs.buchi, obs.region)
     return Surroundings(
         robot_radius_m=ctx.footprint_radius_m,
         obstacles=static_shapes(ctx) + discs,

@@ -132,11 +132,12 @@ def robot_parts(
     spec = sc.robots[i]
     ws = sc.workspace_model()
     humans = tuple(h for h in sc.human_inputs if h.robot == spec.name)
+    bounds = UnicycleParams(spec.v_max_mps, spec.w_max_radps, spec.a_max_mps2)
     ctx = AgentContext(
-        spec.name, i, UnicycleParams(spec.v_max_mps, spec.w_max_radps, spec.a_max_mps2), spec.footprint_radius_m,
-        spec.sensing_radius_m, task, ws, sc.transition_system(),
-        tuple(r.centre for r in ws.regions), sc.dt_s, sc.gamma, sc.nominal, sc.mpc,
-        sc.local_comm, sc.mic, humans, sc.seed if seed is None else seed, sc.shield,
+        spec.name, i, bounds, spec.footprint_radius_m, spec.sensing_radius_m, task, ws,
+        sc.transition_system(), tuple(r.centre for r in ws.regions), sc.dt_s, sc.gamma,
+        sc.nominal, sc.mpc, sc.local_comm, sc.mic, humans, sc.seed if seed is None else seed,
+        sc.shield,
     )  # fmt: skip
     plan = optimal_plan(task, sc.start_region(i), gamma=sc.gamma, robot=spec.name)
     name = strategy or sc.strategy

@@ -44,9 +44,16 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 import numpy.typing as npt
 
-from ltlfleet.control.shield_rollout import arcs, rollout_points
-from ltlfleet.dynamics import Command, UnicycleParams, limit_acceleration, saturate
-from ltlfleet.geometry import MovingDisc, Point, Pose, Shape
+from ltlfleet.control.shield_checks import RULES, trap_entry, violations
+from ltlfleet.control.shield_rollout import arcs, rollouts
+from ltlfleet.dynamics import (
+    Command,
+    UnicycleParams,
+    limit_acceleration,
+    saturate,
+    speed_window,
+)
+from ltlfleet.geometry import MovingDisc, Pose, Shape
 from ltlfleet.geometry.arrays import ShapeSet, shape_set
 from ltlfleet.planning.traps import avoid_regions
 
@@ -68,8 +75,6 @@ __all__ = [
 
 FloatArray = npt.NDArray[np.float64]
 ShieldAction = Literal["pass", "limit", "evade", "stop"]
-
-_TOL = 1e-9
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -141,79 +146,114 @@ def brake_command(m: ShieldMap, last: Command) -> Command:
 
 
 def required_sensing_radius_m(
-    m: ShieldMap, other_radius_m: float, *, v_max_mps: float | None = None
+    bounds: UnicycleParams,
+    params: ShieldParams,
+    *,
+    radius_m: float,
+    other_radius_m: float,
+    dt_s: float,
 ) -> float:
     """The sensing radius the guarantee needs against bodies of ``other_radius_m``.
 
     A body first sensed at the rim must not be able to touch the robot before its
     rollout has stopped: both radii, the distance the robot and the body cover in one
-    tick plus the braking time, and the braking distance.
+    tick, what the body covers while the robot brakes, and the braking distance.
+
+    >>> from ltlfleet.world.config import ShieldParams
+    >>> p = ShieldParams(others_speed_max_mps=0.6)
+    >>> round(required_sensing_radius_m(UnicycleParams(0.4), p, radius_m=0.15,
+    ...                                 other_radius_m=0.25, dt_s=0.1), 3)
+    0.5
     """
-    v = m.bounds.v_max_mps if v_max_mps is None else v_max_mps
-    a = m.bounds.a_max_mps2
+    v = bounds.v_max_mps
+    a = bounds.a_max_mps2
     t_brake = 0.0 if a is None else v / a
     d_brake = 0.0 if a is None else v * v / (2.0 * a)
-    s = m.params.others_speed_max_mps
-    return m.radius_m + other_radius_m + (v + s) * m.dt_s + s * t_brake + d_brake
+    s = params.others_speed_max_mps
+    return radius_m + other_radius_m + (v + s) * dt_s + s * t_brake + d_brake
 
 
 def shield(m: ShieldMap, x: ShieldInput, proposed: Command) -> ShieldResult:
     """The command to apply instead of ``proposed`` (see the module docstring)."""
     prop = limit_acceleration(x.last, saturate(proposed, m.bounds), m.bounds, m.dt_s)
-    threat = m.params.evade and _threatened(m, x, prop)
-    why = _inadmissible(m, x, prop)
+    movers = _movers(m, x)
+    threat = False
+    if movers:
+        gap = _predicted_gaps(m, x, np.array([[prop.v_mps, prop.w_radps]]), movers)
+        threat = bool(gap[0] < m.params.evade_margin_m)
+    own = np.array([[prop.v_mps, prop.w_radps]])
+    rule = int(_violations(m, x, own)[0])
+    why = _exact_trap(m, x, own) if rule in (0, 3) else RULES[rule]
+    if rule and why is None:
+        why = RULES[rule]
     if why is None and not threat:
         return ShieldResult(prop, "pass")
-    for cand in _ranked(m, x, prop, evade=threat):
-        if cand == prop and why is None:
+    cands, order = _ranked(m, x, prop, evade=threat)
+    rules = _violations(m, x, cands)
+    for k in order:
+        if rules[k] or _exact_trap(m, x, cands[k : k + 1]) is not None:
+            continue
+        cmd = Command(float(cands[k, 0]), float(cands[k, 1]))
+        if cmd == prop and why is None:
             return ShieldResult(prop, "pass")
-        if _inadmissible(m, x, cand) is None:
-            if threat:
-                return ShieldResult(cand, "evade", "a body closes in")
-            return ShieldResult(cand, "limit", why or "")
+        if threat:
+            return ShieldResult(cmd, "evade", "a body closes in")
+        return ShieldResult(cmd, "limit", why or "")
     return ShieldResult(brake_command(m, x.last), "stop", why or "no admissible command")
 
 
-def _speed_targets(m: ShieldMap, prop: Command) -> list[float]:
-    vm = m.bounds.v_max_mps
-    return sorted({-vm, -vm / 2, 0.0, vm / 2, vm, prop.v_mps})
-
-
-def _turn_rates(m: ShieldMap, prop: Command) -> list[float]:
-    wm = m.bounds.w_max_radps
-    return sorted({-wm, -wm / 2, 0.0, wm / 2, wm, prop.w_radps})
-
-
-def _ranked(m: ShieldMap, x: ShieldInput, prop: Command, *, evade: bool) -> list[Command]:
-    """Candidate commands, best first: by predicted gap when evading, then closeness."""
-    targets = np.array(
-        [(v, w) for v in _speed_targets(m, prop) for w in _turn_rates(m, prop)], dtype=np.float64
+def _violations(m: ShieldMap, x: ShieldInput, first: FloatArray) -> npt.NDArray[np.int64]:
+    return violations(
+        rollouts(x.pose, first, m.bounds, m.dt_s),
+        static=m.static,
+        traps=m.avoid_shapes(x.buchi, x.region),
+        workspace=m.workspace,
+        floor_m=m.radius_m + m.params.obstacle_margin_m,
+        radius_m=m.radius_m,
+        discs=x.discs,
+        reach_per_tick_m=m.params.others_speed_max_mps * m.dt_s,
     )
-    first = np.array(
-        [limit_acceleration(x.last, Command(float(v), float(w)), m.bounds, m.dt_s).v_mps
-         for v, w in targets]
-    )  # fmt: skip
+
+
+def _exact_trap(m: ShieldMap, x: ShieldInput, first: FloatArray) -> str | None:
+    pts = rollouts(x.pose, first, m.bounds, m.dt_s)[0]
+    return trap_entry(m.task, m.workspace, x.region, x.buchi, pts[1:, 0:2])
+
+
+def _ranked(
+    m: ShieldMap, x: ShieldInput, prop: Command, *, evade: bool
+) -> tuple[FloatArray, npt.NDArray[np.intp]]:
+    """Candidate first-tick commands (C, 2) and their order, best first.
+
+    A lattice of speed targets and turn rates (plus the strategy's own), each speed
+    moved into what the acceleration bound allows this tick; ranked by predicted gap
+    up to the evasion margin when evading, then by closeness to the strategy's command.
+    """
     vm, wm = m.bounds.v_max_mps, m.bounds.w_max_radps
+    speeds = sorted({-vm, -vm / 2, 0.0, vm / 2, vm, prop.v_mps})
+    turns = sorted({-wm, -wm / 2, 0.0, wm / 2, wm, prop.w_radps})
+    targets = np.array([(v, w) for v in speeds for w in turns], dtype=np.float64)
+    lo, hi = speed_window(x.last.v_mps, m.bounds, m.dt_s)
+    first = targets.copy()
+    first[:, 0] = np.clip(targets[:, 0], lo, hi)
     close = np.abs(targets[:, 0] - prop.v_mps) / vm + np.abs(targets[:, 1] - prop.w_radps) / wm
     if evade:
-        gap = np.minimum(_predicted_gaps(m, x, targets), m.params.evade_margin_m)
-        order = np.lexsort((close, -gap))
-    else:
-        order = np.argsort(close, kind="stable")
-    out: list[Command] = []
-    seen: set[tuple[float, float]] = set()
-    for k in order:
-        key = (float(first[k]), float(targets[k, 1]))
-        if key not in seen:
-            seen.add(key)
-            out.append(Command(*key))
-    return out
+        # gaps in 1 cm bins, ties to the command closest to the strategy's and to the last
+        # one applied (an evasion under way carries on instead of chattering)
+        gap = np.minimum(_predicted_gaps(m, x, targets, list(x.discs)), m.params.evade_margin_m)
+        keep = (
+            np.abs(targets[:, 0] - x.last.v_mps) / vm + np.abs(targets[:, 1] - x.last.w_radps) / wm
+        )
+        return first, np.lexsort((close + keep, -np.floor(gap / 0.01)))
+    return first, np.argsort(close, kind="stable")
 
 
-def _moving(m: ShieldMap, x: ShieldInput) -> list[MovingDisc]:
+def _movers(m: ShieldMap, x: ShieldInput) -> list[MovingDisc]:
     """Sensed bodies that move toward the robot fast enough to be evaded."""
     p = x.pose
     floor = m.params.min_threat_speed_mps
+    if not m.params.evade:
+        return []
     return [
         d for d in x.discs
         if math.hypot(d.vx_mps, d.vy_mps) >= floor
@@ -221,24 +261,14 @@ def _moving(m: ShieldMap, x: ShieldInput) -> list[MovingDisc]:
     ]  # fmt: skip
 
 
-def _threatened(m: ShieldMap, x: ShieldInput, prop: Command) -> bool:
-    """Whether a body closing in comes within the evasion margin under ``prop``."""
-    movers = _moving(m, x)
-    if not movers:
-        return False
-    gaps = _predicted_gaps(m, x, np.array([[prop.v_mps, prop.w_radps]]), movers)
-    return bool(gaps[0] < m.params.evade_margin_m)
-
-
 def _predicted_gaps(
-    m: ShieldMap, x: ShieldInput, targets: FloatArray, discs: list[MovingDisc] | None = None
+    m: ShieldMap, x: ShieldInput, targets: FloatArray, discs: list[MovingDisc]
 ) -> FloatArray:
-    """Smallest predicted footprint gap to the sensed bodies along each candidate arc.
+    """Smallest predicted footprint gap to ``discs`` along each candidate arc.
 
     Bodies move at their sensed velocity; an arc stops where it would leave the
     workspace, touch a static obstacle or enter a region of the trap rule.
     """
-    found = list(x.discs) if discs is None else discs
     p = m.params
     steps = max(1, math.ceil(p.evade_horizon_s / p.evade_step_s))
     xy = arcs(x.pose, x.last.v_mps, targets, m.bounds, p.evade_step_s, steps)  # (C, K+1, 2)
@@ -251,87 +281,18 @@ def _predicted_gaps(
     bad |= (flat[:, 1] < wb.ymin_m) | (flat[:, 1] > wb.ymax_m)
     bad = bad.reshape(c, k1)
     bad[:, 0] = False
-    # an arc that would violate a hard rule stops at its last good point
+    # an arc that would break a hard rule stops at its last good point
     first_bad = np.where(bad.any(axis=1), bad.argmax(axis=1), k1)
     idx = np.minimum(np.arange(k1)[None, :], first_bad[:, None] - 1)
     xy = np.take_along_axis(xy, idx[:, :, None], axis=1)
-    if not found:
+    if not discs:
         return np.full(c, np.inf)
     times = np.arange(k1) * p.evade_step_s
-    centres = np.array([(d.x_m, d.y_m) for d in found])
-    vel = np.array([(d.vx_mps, d.vy_mps) for d in found])
-    radii = np.array([d.radius_m for d in found]) + m.radius_m
+    centres = np.array([(d.x_m, d.y_m) for d in discs])
+    vel = np.array([(d.vx_mps, d.vy_mps) for d in discs])
+    radii = np.array([d.radius_m for d in discs]) + m.radius_m
     body = centres[None, :, :] + times[:, None, None] * vel[None, :, :]  # (K+1, J, 2)
     diff = xy[:, :, None, :] - body[None, :, :, :]
     gap = np.hypot(diff[..., 0], diff[..., 1]) - radii[None, None, :]
     out: FloatArray = gap.min(axis=(1, 2))
     return out
-
-
-def _inadmissible(m: ShieldMap, x: ShieldInput, cmd: Command) -> str | None:
-    """Why ``cmd`` is not admissible (the four rules of the module docstring), or None."""
-    pts = rollout_points(x.pose, cmd, m.bounds, m.dt_s)  # rows: x, y, theta, v; row 0 = now
-    xy = pts[:, 0:2]
-    d = m.static.distances(xy)
-    floor = m.radius_m + m.params.obstacle_margin_m
-    for t in range(1, pts.shape[0]):
-        if d[t] < floor and d[t] < d[t - 1] - _TOL:
-            return "static obstacle"
-    wb = m.workspace.bounds
-    out = np.maximum.reduce(
-        [wb.xmin_m - xy[:, 0], xy[:, 0] - wb.xmax_m, wb.ymin_m - xy[:, 1], xy[:, 1] - wb.ymax_m]
-    )
-    if np.any((out[1:] > 0.0) & (out[1:] > out[:-1] + _TOL)):
-        return "workspace boundary"
-    why = _trap_entry(m, x, xy)
-    if why is not None:
-        return why
-    return _at_fault(m, x, pts)
-
-
-def _trap_entry(m: ShieldMap, x: ShieldInput, xy: FloatArray) -> str | None:
-    """Whether the rollout enters a region of the trap rule, tracking the Büchi set."""
-    ws, task = m.workspace, m.task
-    region, buchi = x.region, x.buchi
-    for px, py in xy[1:]:
-        here = ws.region_index_at(Point(float(px), float(py)))
-        if here is None or here == region:
-            continue
-        if here in ws.blocked:
-            return f"blocked region {ws.regions[here].name}"
-        if here in avoid_regions(task, buchi, region):
-            return f"trap region {ws.regions[here].name}"
-        buchi = task.advance(buchi, here)
-        region = here
-    return None
-
-
-def _at_fault(m: ShieldMap, x: ShieldInput, pts: FloatArray) -> str | None:
-    """Whether the rollout could close on a body that might be touching it (rule 4)."""
-    if not x.discs:
-        return None
-    moving = np.abs(pts[1:, 3]) > 0.0
-    if not moving.any():
-        return None
-    t = np.arange(1, pts.shape[0])[moving]
-    xy = pts[1:, 0:2][moving]
-    th1 = pts[1:, 2][moving]
-    th0 = pts[:-1, 2][moving]
-    sign = np.sign(pts[1:, 3][moving])
-    centres = np.array([(d.x_m, d.y_m) for d in x.discs])
-    radii = np.array([d.radius_m for d in x.discs]) + m.radius_m
-    reach = m.params.others_speed_max_mps * m.dt_s * t  # (T,)
-    rel = centres[None, :, :] - xy[:, None, :]  # (T, J, 2)
-    dist = np.hypot(rel[..., 0], rel[..., 1])
-    maybe = dist < radii[None, :] + reach[:, None]
-    if not maybe.any():
-        return None
-    mid = th0 + 0.5 * np.angle(np.exp(1j * (th1 - th0)))
-    for th in (th0, mid, th1):
-        ahead = sign[:, None] * (
-            np.cos(th)[:, None] * rel[..., 0] + np.sin(th)[:, None] * rel[..., 1]
-        )
-        if np.any(maybe & (ahead + reach[:, None] > 0.0)):
-            j = int(np.nonzero((maybe & (ahead + reach[:, None] > 0.0)).any(axis=0))[0][0])
-            return f"would close on a body at {dist.min():.2f} m (disc {j})"
-    return None

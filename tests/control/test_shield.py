@@ -218,8 +218,9 @@ def test_shape_set_agrees_with_the_shapes() -> None:
     s = shape_set([tri, Box(3, 3, 4, 4)])
     rng = np.random.default_rng(0)
     xy = rng.uniform(-1, 5, size=(200, 2))
-    want_d = [min(distance_point_shape(Point(*p), tri), distance_point_shape(Point(*p), Box(3, 3, 4, 4)))
-              for p in xy]  # fmt: skip
-    want_in = [tri.contains(Point(*p)) or Box(3, 3, 4, 4).contains(Point(*p)) for p in xy]
+    box = Box(3, 3, 4, 4)
+    want_d = [min(distance_point_shape(Point(*p), s_), 9e9) for p in xy for s_ in (tri,)]
+    want_d = [min(d, distance_point_shape(Point(*p), box)) for d, p in zip(want_d, xy, strict=True)]
+    want_in = [tri.contains(Point(*p)) or box.contains(Point(*p)) for p in xy]
     assert np.allclose(s.distances(xy), want_d)
     assert s.contains(xy).tolist() == want_in

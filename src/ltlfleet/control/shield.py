@@ -44,7 +44,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 import numpy.typing as npt
 
-from ltlfleet.control.shield_checks import RULES, trap_entry, violations
+from ltlfleet.control.shield_checks import first_violation, rollout_rows, violations
 from ltlfleet.control.shield_rollout import arcs, rollouts
 from ltlfleet.dynamics import (
     Command,
@@ -176,30 +176,44 @@ def required_sensing_radius_m(
 def shield(m: ShieldMap, x: ShieldInput, proposed: Command) -> ShieldResult:
     """The command to apply instead of ``proposed`` (see the module docstring)."""
     prop = limit_acceleration(x.last, saturate(proposed, m.bounds), m.bounds, m.dt_s)
+    why = _why_not(m, x, prop)
     movers = _movers(m, x)
     threat = False
     if movers:
         gap = _predicted_gaps(m, x, np.array([[prop.v_mps, prop.w_radps]]), movers)
         threat = bool(gap[0] < m.params.evade_margin_m)
-    own = np.array([[prop.v_mps, prop.w_radps]])
-    rule = int(_violations(m, x, own)[0])
-    why = _exact_trap(m, x, own) if rule in (0, 3) else RULES[rule]
-    if rule and why is None:
-        why = RULES[rule]
     if why is None and not threat:
         return ShieldResult(prop, "pass")
     cands, order = _ranked(m, x, prop, evade=threat)
     rules = _violations(m, x, cands)
     for k in order:
-        if rules[k] or _exact_trap(m, x, cands[k : k + 1]) is not None:
+        if rules[k]:
             continue
         cmd = Command(float(cands[k, 0]), float(cands[k, 1]))
         if cmd == prop and why is None:
             return ShieldResult(prop, "pass")
+        if _why_not(m, x, cmd) is not None:  # the exact check has the last word
+            continue
         if threat:
             return ShieldResult(cmd, "evade", "a body closes in")
         return ShieldResult(cmd, "limit", why or "")
     return ShieldResult(brake_command(m, x.last), "stop", why or "no admissible command")
+
+
+def _why_not(m: ShieldMap, x: ShieldInput, cmd: Command) -> str | None:
+    """Why ``cmd`` is not admissible (exact, on the simulator's step), or None."""
+    return first_violation(
+        rollout_rows(x.pose, cmd, m.bounds, m.dt_s),
+        static=m.static,
+        task=m.task,
+        workspace=m.workspace,
+        region=x.region,
+        buchi=x.buchi,
+        floor_m=m.radius_m + m.params.obstacle_margin_m,
+        radius_m=m.radius_m,
+        discs=x.discs,
+        reach_per_tick_m=m.params.others_speed_max_mps * m.dt_s,
+    )
 
 
 def _violations(m: ShieldMap, x: ShieldInput, first: FloatArray) -> npt.NDArray[np.int64]:
@@ -213,11 +227,6 @@ def _violations(m: ShieldMap, x: ShieldInput, first: FloatArray) -> npt.NDArray[
         discs=x.discs,
         reach_per_tick_m=m.params.others_speed_max_mps * m.dt_s,
     )
-
-
-def _exact_trap(m: ShieldMap, x: ShieldInput, first: FloatArray) -> str | None:
-    pts = rollouts(x.pose, first, m.bounds, m.dt_s)[0]
-    return trap_entry(m.task, m.workspace, x.region, x.buchi, pts[1:, 0:2])
 
 
 def _ranked(

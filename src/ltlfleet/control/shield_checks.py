@@ -1,5 +1,7 @@
 """The four admissibility rules of the safety shield, for many candidates at once.
 
+:func:`first_violation` checks one command exactly, in plain Python on the
+simulator's own step function (the common case: the strategy's command passes);
 :func:`violations` takes the rollouts of C candidate commands (see
 :func:`ltlfleet.control.shield_rollout.rollouts`) and returns, per candidate, the
 first rule its rollout breaks (0 when admissible): 1 static obstacle, 2 workspace
@@ -11,12 +13,14 @@ cross more than one region).
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
 
-from ltlfleet.geometry import MovingDisc, Point
+from ltlfleet.dynamics import Command, UnicycleParams, limit_acceleration, step_unicycle
+from ltlfleet.geometry import Box, MovingDisc, Point, Pose
 from ltlfleet.geometry.arrays import ShapeSet
 from ltlfleet.planning.traps import avoid_regions
 
@@ -24,7 +28,7 @@ if TYPE_CHECKING:
     from ltlfleet.planning import Task
     from ltlfleet.world import Workspace
 
-__all__ = ["RULES", "trap_entry", "violations"]
+__all__ = ["RULES", "first_violation", "rollout_rows", "trap_entry", "violations"]
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -101,7 +105,11 @@ def _at_fault(
 
 
 def trap_entry(
-    task: Task, workspace: Workspace, region: int | None, buchi: frozenset[int], xy: FloatArray
+    task: Task,
+    workspace: Workspace,
+    region: int | None,
+    buchi: frozenset[int],
+    xy: FloatArray | list[tuple[float, float]],
 ) -> str | None:
     """The region of the trap rule that the rollout ``xy`` (rows after the first) enters.
 
@@ -119,3 +127,84 @@ def trap_entry(
         buchi = task.advance(buchi, here)
         region = here
     return None
+
+
+Row = tuple[float, float, float, float]  # x, y, theta, v
+
+
+def rollout_rows(pose: Pose, cmd: Command, bounds: UnicycleParams, dt_s: float) -> list[Row]:
+    """One command's rollout, exactly as the simulator and the shield would drive it.
+
+    Rows (x, y, theta, v): now, after one tick of ``cmd``, then the braking steps
+    (:func:`~ltlfleet.dynamics.limit_acceleration` toward 0, w = 0) until stopped.
+    """
+    rows: list[Row] = [(pose.x_m, pose.y_m, pose.theta_rad, cmd.v_mps)]
+    p = step_unicycle(pose, cmd, dt_s=dt_s, params=bounds)
+    rows.append((p.x_m, p.y_m, p.theta_rad, cmd.v_mps))
+    u = cmd
+    if bounds.a_max_mps2 is not None:
+        while u.v_mps != 0.0 and len(rows) < 1000:
+            u = limit_acceleration(u, Command(), bounds, dt_s)
+            p = step_unicycle(p, u, dt_s=dt_s, params=bounds)
+            rows.append((p.x_m, p.y_m, p.theta_rad, u.v_mps))
+    return rows
+
+
+def first_violation(
+    rows: list[Row],
+    *,
+    static: ShapeSet,
+    task: Task,
+    workspace: Workspace,
+    region: int | None,
+    buchi: frozenset[int],
+    floor_m: float,
+    radius_m: float,
+    discs: tuple[MovingDisc, ...],
+    reach_per_tick_m: float,
+) -> str | None:
+    """Why the rollout ``rows`` is not admissible (the rules of :func:`violations`, the
+    trap rule tracked exactly along the rollout), or None."""
+    if not static.empty:
+        d = static.distances(np.array([r[0:2] for r in rows]))
+        for t in range(1, len(rows)):
+            if d[t] < floor_m and d[t] < d[t - 1] - _TOL:
+                return RULES[1]
+    b = workspace.bounds
+    before = _beyond(b, rows[0])
+    for r in rows[1:]:
+        now = _beyond(b, r)
+        if now > 0.0 and now > before + _TOL:
+            return RULES[2]
+        before = now
+    why = trap_entry(task, workspace, region, buchi, [(r[0], r[1]) for r in rows[1:]])
+    if why is not None:
+        return why
+    for t in range(1, len(rows)):
+        if _closes(rows[t - 1], rows[t], t * reach_per_tick_m, discs, radius_m):
+            return RULES[4]
+    return None
+
+
+def _beyond(b: Box, r: Row) -> float:
+    return max(b.xmin_m - r[0], r[0] - b.xmax_m, b.ymin_m - r[1], r[1] - b.ymax_m)
+
+
+def _closes(
+    prev: Row, row: Row, reach_m: float, discs: tuple[MovingDisc, ...], radius_m: float
+) -> bool:
+    """Rule 4 at one rollout point (plain Python; see :func:`violations`)."""
+    v = row[3]
+    if v == 0.0:
+        return False
+    th0, th1 = prev[2], row[2]
+    mid = th0 + 0.5 * math.remainder(th1 - th0, 2 * math.pi)
+    sign = 1.0 if v > 0 else -1.0
+    for d in discs:
+        rx, ry = d.x_m - row[0], d.y_m - row[1]
+        if math.hypot(rx, ry) >= d.radius_m + radius_m + reach_m:
+            continue
+        for th in (th0, mid, th1):
+            if sign * (math.cos(th) * rx + math.sin(th) * ry) + reach_m > 0.0:
+                return True
+    return False

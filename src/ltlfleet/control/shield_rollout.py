@@ -82,7 +82,7 @@ def arcs(
     """Positions (C, steps + 1, 2) of C candidates ``targets[c] = (v, w)`` held constant.
 
     The speed starts at ``v_now_mps`` and ramps toward its target at ``a_max_mps2``
-    (at once without a bound); each step is integrated as an exact arc.
+    (at once without a bound); steps use the heading at their midpoint.
     """
     v_t = np.clip(targets[:, 0], -bounds.v_max_mps, bounds.v_max_mps)
     w = np.clip(targets[:, 1], -bounds.w_max_radps, bounds.w_max_radps)
@@ -93,12 +93,16 @@ def arcs(
     th = np.full(c, pose.theta_rad)
     out[:, 0, 0], out[:, 0, 1] = x, y
     a = bounds.a_max_mps2
-    for k in range(steps):
+    half = w * step_s / 2.0
+    for k in range(steps):  # midpoint-heading steps: second order, cheap (a prediction)
         if a is None:
             v = v_t
         else:
             lim = a * step_s * (k + 1)
             v = v_now_mps + np.clip(v_t - v_now_mps, -lim, lim)
-        x, y, th = _arc(x, y, th, v, w, step_s)
+        mid = th + half
+        x = x + v * step_s * np.cos(mid)
+        y = y + v * step_s * np.sin(mid)
+        th = mid + half
         out[:, k + 1, 0], out[:, k + 1, 1] = x, y
     return out

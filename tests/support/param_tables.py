@@ -24,6 +24,7 @@ SECTIONS: tuple[tuple[str, type[BaseModel]], ...] = (
     ("mpc", config.MpcParams),
     ("local_comm", config.LocalCommParams),
     ("mic", config.MicParams),
+    ("shield", config.ShieldParams),
     ("runtime", config.RuntimeParams),
     ("human_inputs[i]", config.HumanInputSpec),
 )

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ltlfleet.automata.translate import translate
+from ltlfleet.control.shield import required_sensing_radius_m
 from ltlfleet.dynamics import UnicycleParams
 from ltlfleet.errors import ScenarioError
 from ltlfleet.geometry import Box, Point, Pose, Shape
@@ -154,6 +155,23 @@ def robot_parts(
     return RobotParts(ctx, strat, label, plan, start, source, notes)
 
 
+def shield_notes(sc: Scenario, contexts: list[AgentContext]) -> list[TimedEvent]:
+    """A ``shield`` note for each robot whose sensing radius is below what the shield's
+    guarantee assumes against the largest robot or person of the scenario."""
+    if not sc.shield.enabled:
+        return []
+    other = max([r.footprint_radius_m for r in sc.robots] + [p.radius_m for p in sc.people])
+    out = []
+    for ctx in contexts:
+        need = required_sensing_radius_m(ctx.bounds, sc.shield, radius_m=ctx.footprint_radius_m,
+                                         other_radius_m=other, dt_s=sc.dt_s)  # fmt: skip
+        if ctx.sensing_radius_m < need:
+            out.append(TimedEvent(0.0, ctx.name, "shield", (
+                f"assumption: sensing radius {ctx.sensing_radius_m:g} m is below the "
+                f"{need:.2f} m the guarantee needs (docs/shield.md)")))  # fmt: skip
+    return out
+
+
 def prepare(
     sc: Scenario,
     *,
@@ -181,6 +199,7 @@ def prepare(
         names.append(part.label)
     people = tuple(person_model(p, ws) for p in sc.people)
     model = SimModel(ws, tuple(robots), people, sc.dt_s)
+    notes += shield_notes(sc, contexts)
     seeds = tuple(
         p.motion.seed if isinstance(p.motion, RandomWalkMotion) else None for p in sc.people
     )

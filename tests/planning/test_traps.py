@@ -140,3 +140,50 @@ def test_trap_regions_match_brute_force(text: str) -> None:
         for r in range(ts.num_regions):
             if r not in ts.blocked:
                 assert task.is_trap(r, buchi) == (r in want)
+
+
+def test_the_trap_rule_leaves_out_only_the_region_the_robot_is_in() -> None:
+    """``[](R1 -> X(!R1 U R3))``: back in R1 before R3 loses the task, staying does not."""
+    from ltlfleet.planning import avoid_regions
+
+    ts = transition_system(grid_workspace(1, 3, 1.0))
+    task = compile_task(ts, translate(parse("[]<> R3 && [](R1 -> X(!R1 U R3))")))
+    r1, r2 = ts.index_of("R1"), ts.index_of("R2")
+    in_r1 = task.advance(task.initial_buchi(r2), r1)
+    assert r1 in task.trap_regions(in_r1)
+    assert avoid_regions(task, in_r1, r1) == task.trap_regions(in_r1) - {r1}
+    in_r2 = task.advance(in_r1, r2)  # left R1 for R2: R1 is a trap again
+    assert r1 in avoid_regions(task, in_r2, r2)
+    assert avoid_regions(task, in_r2, None) == task.trap_regions(in_r2)
+
+
+def test_the_mpc_and_the_mic_use_the_one_trap_rule() -> None:
+    """The comm-free MPC's trap constraints and the MIC's guard: avoid_regions, no other."""
+    from ltlfleet.control.nominal import start_progress
+    from ltlfleet.dynamics import Command
+    from ltlfleet.geometry import Pose
+    from ltlfleet.planning import avoid_regions
+    from ltlfleet.runtime.setup import prepare
+    from ltlfleet.runtime.strategies import Observation
+    from ltlfleet.runtime.strategies.comm_free import mpc_problem_for
+    from ltlfleet.runtime.strategies.mixed_initiative import surroundings
+    from ltlfleet.world import scenario_from_dict
+
+    sc = scenario_from_dict({
+        "workspace": {"grid": {"rows": 1, "cols": 4, "cell_m": 1.0}},
+        "robots": [{"name": "r", "start": {"x_m": 0.5, "y_m": 0.5},
+                    "task": "[]<> R4 && [](R1 -> X(!R1 U R4))"}],
+    })  # fmt: skip
+    ctx = prepare(sc).contexts[0]
+    ts, task = ctx.ts, ctx.task
+    r1, r2 = ts.index_of("R1"), ts.index_of("R2")
+    for region, pose in ((r1, Pose(0.9, 0.5, 0.0)), (r2, Pose(1.1, 0.5, 0.0))):
+        buchi = task.advance(task.initial_buchi(r1), r2) if region == r2 else (
+            task.initial_buchi(r1))  # fmt: skip
+        plan = optimal_plan(task, r1)
+        obs = Observation(0.0, pose, Command(), region, buchi, start_progress(plan, r1), (), ())
+        want = {ctx.workspace.regions[i].shape for i in avoid_regions(task, buchi, region)}
+        assert set(surroundings(ctx, obs).traps) == want
+        assert set(mpc_problem_for(ctx, obs, ts.index_of("R3")).traps) <= want
+        if region == r2:
+            assert ctx.workspace.regions[r1].shape in mpc_problem_for(ctx, obs, r2).traps

@@ -80,6 +80,7 @@ def _open_field(guard: bool) -> dict[str, Any]:
         "mic": {"g_mix": 1.0, "mode": "convex", "guard": guard},
         "human_inputs": [{"robot": "r0", "source": "adversarial", "target": "trap"}],
         "duration_s": 20.0,
+        "shield": {"enabled": False},  # the MIC's own guard, not the shield under it
     }
 
 

@@ -122,13 +122,14 @@ def shield_map(
 @dataclass(frozen=True, slots=True)
 class ShieldInput:
     """This tick: pose, the command applied last tick, tracked region and Büchi set, and
-    the sensed robots and people (centre, radius, velocity)."""
+    the sensed robots and people (centre, radius, velocity; ``robots`` says which)."""
 
     pose: Pose
     last: Command
     region: int | None
     buchi: frozenset[int]
     discs: tuple[MovingDisc, ...] = ()
+    robots: frozenset[int] = frozenset()  # indices into discs of the bodies that are robots
 
 
 @dataclass(frozen=True, slots=True)
@@ -263,9 +264,10 @@ def _movers(m: ShieldMap, x: ShieldInput) -> list[MovingDisc]:
     floor = m.params.min_threat_speed_mps
     if not m.params.evade:
         return []
+    skip = x.robots if not m.params.evade_robots else frozenset()
     return [
-        d for d in x.discs
-        if math.hypot(d.vx_mps, d.vy_mps) >= floor
+        d for k, d in enumerate(x.discs)
+        if k not in skip and math.hypot(d.vx_mps, d.vy_mps) >= floor
         and d.vx_mps * (p.x_m - d.x_m) + d.vy_mps * (p.y_m - d.y_m) > 0.0
     ]  # fmt: skip
 

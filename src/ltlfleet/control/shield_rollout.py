@@ -82,27 +82,31 @@ def arcs(
     """Positions (C, steps + 1, 2) of C candidates ``targets[c] = (v, w)`` held constant.
 
     The speed starts at ``v_now_mps`` and ramps toward its target at ``a_max_mps2``
-    (at once without a bound); steps use the heading at their midpoint.
+    (at once without a bound); the heading turns at w. Closed form: the position after
+    the distance s(t) along a turn of w t is s sinc(w t / 2) in the direction of the
+    mean heading -- exact for a constant speed, a prediction while the speed ramps.
+
+    >>> arcs(Pose(0.0, 0.0, 0.0), 0.0, np.array([[0.5, 0.0]]), UnicycleParams(1.0, 1.0),
+    ...      0.5, 2).round(3).tolist()
+    [[[0.0, 0.0], [0.25, 0.0], [0.5, 0.0]]]
     """
-    v_t = np.clip(targets[:, 0], -bounds.v_max_mps, bounds.v_max_mps)
-    w = np.clip(targets[:, 1], -bounds.w_max_radps, bounds.w_max_radps)
-    c = targets.shape[0]
-    out = np.empty((c, steps + 1, 2))
-    x = np.full(c, pose.x_m)
-    y = np.full(c, pose.y_m)
-    th = np.full(c, pose.theta_rad)
-    out[:, 0, 0], out[:, 0, 1] = x, y
+    v_t = np.clip(targets[:, 0], -bounds.v_max_mps, bounds.v_max_mps)[:, None]
+    w = np.clip(targets[:, 1], -bounds.w_max_radps, bounds.w_max_radps)[:, None]
+    t = (np.arange(steps + 1) * step_s)[None, :]
     a = bounds.a_max_mps2
-    half = w * step_s / 2.0
-    for k in range(steps):  # midpoint-heading steps: second order, cheap (a prediction)
-        if a is None:
-            v = v_t
-        else:
-            lim = a * step_s * (k + 1)
-            v = v_now_mps + np.clip(v_t - v_now_mps, -lim, lim)
-        mid = th + half
-        x = x + v * step_s * np.cos(mid)
-        y = y + v * step_s * np.sin(mid)
-        th = mid + half
-        out[:, k + 1, 0], out[:, k + 1, 1] = x, y
+    if a is None:
+        dist = v_t * t
+    else:
+        dv = v_t - v_now_mps
+        t_ramp = np.abs(dv) / a
+        acc = np.sign(dv) * a
+        during = v_now_mps * t + 0.5 * acc * t * t
+        after = v_now_mps * t_ramp + 0.5 * acc * t_ramp * t_ramp + v_t * (t - t_ramp)
+        dist = np.where(t <= t_ramp, during, after)
+    half = w * t / 2.0
+    chord = dist * np.sinc(half / np.pi)
+    heading = pose.theta_rad + half
+    out = np.empty((targets.shape[0], steps + 1, 2))
+    out[:, :, 0] = pose.x_m + chord * np.cos(heading)
+    out[:, :, 1] = pose.y_m + chord * np.sin(heading)
     return out

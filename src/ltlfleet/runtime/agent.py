@@ -188,7 +188,8 @@ class Agent:
             MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps, d.vy_mps)
             for d in detections.robots + detections.people
         )
-        x = ShieldInput(pose, self.last_command, self.region, self.buchi, discs)
+        robots = frozenset(range(len(detections.robots)))
+        x = ShieldInput(pose, self.last_command, self.region, self.buchi, discs, robots)
         res: ShieldResult = shield(self.shield, x, command)
         if res.action != "pass":
             self.shield_interventions += 1

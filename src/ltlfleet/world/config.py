@@ -156,6 +156,9 @@ class ShieldParams(_Frozen):
         0.02, ge=0, description="kept between the footprint and static obstacles"
     )
     evade: bool = Field(True, description="move out of the way of bodies closing in")
+    evade_robots: bool = Field(
+        True, description="evade robots closing in too (else only people; robots are kept off)"
+    )
     evade_horizon_s: float = Field(2.0, gt=0, description="look-ahead of the evasion")
     evade_step_s: float = Field(0.2, gt=0, description="time step of the evasion look-ahead")
     evade_margin_m: float = Field(

@@ -64,8 +64,8 @@ def timing() -> dict[str, dict[str, Any]]:
         cases = {
             "free space": (ShieldInput(Pose(0.5, 0.5, math.pi / 2), moving, 0, b), go),
             "bodies not closing": (ShieldInput(Pose(0.5, 0.5, math.pi / 2), moving, 0, b, (
-                MovingDisc(1.2, 0.6, 0.25, 0.3, 0.0), MovingDisc(0.6, 1.1, 0.15, 0.0, 0.2))), go),
-            "next to a trap": (ShieldInput(Pose(0.9, 0.5, 0.0), moving, 0, b), go),
+                MovingDisc(1.3, 0.6, 0.25, 0.3, 0.0), MovingDisc(0.6, 1.5, 0.15, 0.0, 0.2))), go),
+            "next to a trap": (ShieldInput(Pose(0.97, 0.5, 0.0), moving, 0, b), go),
             "walker closing in": (ShieldInput(Pose(0.5, 2.5, 0.0), moving, 12, task.advance(
                 b, 12), (MovingDisc(0.5, 3.3, 0.25, 0.0, -0.5),)), Command()),
         }  # fmt: skip

@@ -42,6 +42,9 @@ def test_random_episodes_keep_the_guarantee(episodes: list[Any]) -> None:
         assert c_on.at_fault == 0, c_on.details
         assert c_on.obstacle == 0
         assert sum(s.trap_entries for s in on.stats) == 0, sc.name
+        # and as the report counts them (report schema 2)
+        assert sum(s.collisions_at_fault for s in on.stats) == 0
+        assert sum(dict(s.collisions_by_kind)["obstacle"] for s in on.stats) == 0
 
 
 def test_unshielded_nominal_has_the_contacts_on_the_same_episodes(episodes: list[Any]) -> None:
@@ -49,6 +52,7 @@ def test_unshielded_nominal_has_the_contacts_on_the_same_episodes(episodes: list
     off_fault = sum(c_off.at_fault for _, _, _, c_off, _ in episodes)
     off = sum(c_off.bodies for _, _, _, c_off, _ in episodes)
     assert off_fault >= 3
+    assert sum(s.collisions_at_fault for *_, off in episodes for s in off.stats) >= 3
     assert 2 * on <= off  # measured: far fewer contacts of any kind with the shield
 
 

@@ -15,7 +15,7 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
-from pydantic import Field, PrivateAttr, ValidationError
+from pydantic import Field, PrivateAttr, ValidationError, field_validator
 
 from ltlfleet.errors import LtlSyntaxError, ScenarioError
 from ltlfleet.geometry import Point
@@ -70,6 +70,12 @@ class Scenario(_Frozen):
     duration_s: float = Field(60.0, gt=0)
     dt_s: float = Field(0.1, gt=0)
     seed: int = 0
+    @field_validator("shield", mode="before")
+    @classmethod
+    def _shield_switch(cls, value: object) -> object:
+        """``shield: true`` / ``false`` is short for ``shield: {enabled: ...}``."""
+        return {"enabled": value} if isinstance(value, bool) else value
+
     # Caches remember what they were built from, so a model_copy(update=...) that changes
     # the workspace or the connectivity never sees a stale model.
     _workspace: tuple[WorkspaceSpec, Workspace] | None = PrivateAttr(None)

@@ -52,7 +52,8 @@ def episode_scenario(spec: EpisodeSpec) -> tuple[Scenario, dict[str, Any], dict[
 
 
 def _shield_of(sc: Scenario) -> Any:
-    return getattr(sc, "shield", None)
+    shield = getattr(sc, "shield", None)
+    return getattr(shield, "enabled", shield)  # ShieldParams -> its on/off switch
 
 
 def run_episode(sc: Scenario, spec: EpisodeSpec, meta: dict[str, Any]) -> dict[str, Any]:

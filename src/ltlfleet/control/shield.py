@@ -62,6 +62,8 @@ if TYPE_CHECKING:
     from ltlfleet.world import Workspace
     from ltlfleet.world.config import ShieldParams
 
+_HOLDING_MPS = 0.02  # a strategy's speed below this: it holds the robot still
+
 __all__ = [
     "ShieldAction",
     "ShieldInput",
@@ -130,6 +132,7 @@ class ShieldInput:
     buchi: frozenset[int]
     discs: tuple[MovingDisc, ...] = ()
     robots: frozenset[int] = frozenset()  # indices into discs of the bodies that are robots
+    evading: bool = False  # the shield evaded last tick (the evasion carries on, hysteresis)
 
 
 @dataclass(frozen=True, slots=True)
@@ -178,11 +181,12 @@ def shield(m: ShieldMap, x: ShieldInput, proposed: Command) -> ShieldResult:
     """The command to apply instead of ``proposed`` (see the module docstring)."""
     prop = limit_acceleration(x.last, saturate(proposed, m.bounds), m.bounds, m.dt_s)
     why = _why_not(m, x, prop)
-    movers = _movers(m, x)
+    movers = _movers(m, x, holding=abs(prop.v_mps) < _HOLDING_MPS)
     threat = False
     if movers:
         gap = _predicted_gaps(m, x, np.array([[prop.v_mps, prop.w_radps]]), movers)
-        threat = bool(gap[0] < m.params.evade_margin_m)
+        margin = m.params.evade_margin_m * (2.0 if x.evading else 1.0)
+        threat = bool(gap[0] < margin)
     if why is None and not threat:
         return ShieldResult(prop, "pass")
     cands, order = _ranked(m, x, prop, evade=threat)
@@ -258,13 +262,18 @@ def _ranked(
     return first, np.argsort(close, kind="stable")
 
 
-def _movers(m: ShieldMap, x: ShieldInput) -> list[MovingDisc]:
-    """Sensed bodies that move toward the robot fast enough to be evaded."""
+def _movers(m: ShieldMap, x: ShieldInput, *, holding: bool) -> list[MovingDisc]:
+    """Sensed bodies that move toward the robot fast enough to be evaded.
+
+    Robots only while the strategy holds this robot still (and ``evade_robots``): a
+    robot closing in runs the same shield and stops before it could be at fault, and
+    two moving robots that both evade back away from each other in turn.
+    """
     p = x.pose
     floor = m.params.min_threat_speed_mps
     if not m.params.evade:
         return []
-    skip = x.robots if not m.params.evade_robots else frozenset()
+    skip = x.robots if not (m.params.evade_robots and holding) else frozenset()
     return [
         d for k, d in enumerate(x.discs)
         if k not in skip and math.hypot(d.vx_mps, d.vy_mps) >= floor

@@ -15,8 +15,9 @@ strategy's memory, the messages received -- and runs its strategy once per tick:
    ``fleet/robot/<name>/<channel>``, passes the command through the safety shield
    (:mod:`ltlfleet.control.shield`; off when ``ctx.shield.enabled`` is false), and
    returns the shielded command and the time-stamped events. A ``shield`` event marks
-   each intervention (the first tick the shield changes the strategy's command, or
-   changes it in another way than the tick before).
+   each intervention: a run of ticks in which the shield changes the strategy's
+   command, with gaps shorter than ``SHIELD_EVENT_GAP_TICKS``; a change of kind
+   (limit, evade, stop) within one starts a new event.
 
 The agent does not care which bus it has (in-process or Zenoh): it only publishes
 bytes and drains subscriptions. It hears only its neighbours: a message whose sender
@@ -48,6 +49,7 @@ from ltlfleet.sim.sensing import Detections
 __all__ = ["TOPIC_PREFIX", "Agent", "AgentStep", "TimedEvent", "topic_for"]
 
 TOPIC_PREFIX = "fleet/robot"
+SHIELD_EVENT_GAP_TICKS = 5  # shield changes this many ticks apart are separate interventions
 
 
 def topic_for(robot: str, channel: str) -> str:
@@ -109,8 +111,9 @@ class Agent:
             self.shield = shield_map(
                 ctx.task, ctx.workspace, ctx.bounds, ctx.footprint_radius_m, ctx.dt_s, ctx.shield
             )
-        self.shield_action = "pass"
-        self.shield_interventions = 0
+        self.shield_action = "pass"  # the last intervention, until a calm gap ends it
+        self.shield_interventions = 0  # ticks at which the shield changed the command
+        self._calm_ticks = SHIELD_EVENT_GAP_TICKS
 
     @property
     def laps(self) -> int:
@@ -189,11 +192,17 @@ class Agent:
             for d in detections.robots + detections.people
         )
         robots = frozenset(range(len(detections.robots)))
-        x = ShieldInput(pose, self.last_command, self.region, self.buchi, discs, robots)
+        x = ShieldInput(pose, self.last_command, self.region, self.buchi, discs, robots,
+                        self.shield_action == "evade")  # fmt: skip
         res: ShieldResult = shield(self.shield, x, command)
         if res.action != "pass":
             self.shield_interventions += 1
-            if res.action != self.shield_action:
+            if self._calm_ticks >= SHIELD_EVENT_GAP_TICKS or res.action != self.shield_action:
                 events.append(Event("shield", f"{res.action}: {res.reason}"))
-        self.shield_action = res.action
+            self._calm_ticks = 0
+            self.shield_action = res.action
+        else:
+            self._calm_ticks += 1
+            if self._calm_ticks >= SHIELD_EVENT_GAP_TICKS:
+                self.shield_action = "pass"
         return res.command

@@ -157,12 +157,14 @@ class ShieldParams(_Frozen):
     )
     evade: bool = Field(True, description="move out of the way of bodies closing in")
     evade_robots: bool = Field(
-        True, description="evade robots closing in too (else only people; robots are kept off)"
+        True, description="a robot its strategy holds still also evades robots closing in "
+        "(people are evaded always; robots are kept off either way)"
     )
     evade_horizon_s: float = Field(2.0, gt=0, description="look-ahead of the evasion")
     evade_step_s: float = Field(0.2, gt=0, description="time step of the evasion look-ahead")
     evade_margin_m: float = Field(
-        0.15, ge=0, description="predicted gap to a body closing in that starts an evasion"
+        0.15, ge=0, description="predicted gap to a body closing in that starts an evasion "
+        "(twice this ends it)"
     )
     min_threat_speed_mps: float = Field(
         0.05, ge=0, description="bodies slower than this are not evaded (only kept off)"

@@ -24,11 +24,12 @@ of the last applied command's rollout, so it stays admissible (induction; the ba
 a robot at rest): stopping is always there as the fallback.
 
 *Active* (evasion). When a sensed body that moves (faster than
-``min_threat_speed_mps``) toward the robot would come within ``evade_margin_m`` of it
-within ``evade_horizon_s`` -- both extrapolated at constant velocity, the robot under
-the strategy's command -- the shield ranks a lattice of constant (v, w) arcs by the
-predicted gap (up to the margin), then by closeness to the strategy's command, and
-applies the best admissible one: the robot gets out of the way when there is room.
+``min_threat_speed_mps``) toward the robot would touch it within ``evade_horizon_s``
+-- both extrapolated at constant velocity, the robot under the strategy's command --
+the shield ranks a lattice of constant (v, w) arcs by the predicted gap (up to
+``evade_margin_m``), then by closeness to the strategy's command and to the last one,
+and applies the best admissible one, until the strategy's command keeps the margin:
+the robot gets out of the way when there is room.
 
 Everything is pure: :class:`ShieldMap` is fixed per robot, :class:`ShieldInput` is
 this tick's state, and the result says what was done and why (the agent turns
@@ -185,8 +186,9 @@ def shield(m: ShieldMap, x: ShieldInput, proposed: Command) -> ShieldResult:
     threat = False
     if movers:
         gap = _predicted_gaps(m, x, np.array([[prop.v_mps, prop.w_radps]]), movers)
-        margin = m.params.evade_margin_m * (2.0 if x.evading else 1.0)
-        threat = bool(gap[0] < margin)
+        # starts when the strategy's command, held, is predicted to end in a contact;
+        # once under way, ends when it keeps the margin
+        threat = bool(gap[0] < (m.params.evade_margin_m if x.evading else 0.0))
     if why is None and not threat:
         return ShieldResult(prop, "pass")
     cands, order = _ranked(m, x, prop, evade=threat)

@@ -163,8 +163,8 @@ class ShieldParams(_Frozen):
     evade_horizon_s: float = Field(2.0, gt=0, description="look-ahead of the evasion")
     evade_step_s: float = Field(0.2, gt=0, description="time step of the evasion look-ahead")
     evade_margin_m: float = Field(
-        0.15, ge=0, description="predicted gap to a body closing in that starts an evasion "
-        "(twice this ends it)"
+        0.15, ge=0, description="gap an evasion aims for; it starts when a contact is "
+        "predicted and ends when the strategy's command keeps this gap"
     )
     min_threat_speed_mps: float = Field(
         0.05, ge=0, description="bodies slower than this are not evaded (only kept off)"

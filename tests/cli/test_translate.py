@@ -17,12 +17,10 @@ from support.lasso import accepts, holds
 
 
 def _has_translate() -> bool:
-    try:
-        from ltlfleet.cli.translate import _translator
+    """The translator is part of the build: a broken import fails these tests, never skips."""
+    from ltlfleet.cli.translate import _translator
 
-        _translator()
-    except Exception:
-        return False
+    _translator()
     return True
 
 
@@ -185,7 +183,7 @@ def test_usage_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
     capsys.readouterr()
     if _has_translate():
         missing = tmp_path / "nope.ltl"
-        assert main(["translate", "-F", str(missing)]) == 1
+        assert main(["translate", "-F", str(missing)]) == 2  # bad input (docs/exit-codes.md)
         assert f"cannot read {missing}" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["translate", "a", "--format", "svg"])
@@ -196,7 +194,37 @@ def test_output_into_a_missing_directory_is_a_clear_error(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     target = tmp_path / "no" / "such" / "aut.hoa"
-    assert main(["translate", "F a", "-o", str(target)]) == 1
+    assert main(["translate", "F a", "-o", str(target)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"ltlfleet translate: error: cannot write {target}")
     assert "Traceback" not in err
+
+
+def test_spot_lexical_rule_on_the_command_line(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["translate", "GFp1 & F1"]) == 0
+    nba = parse_hoa(capsys.readouterr().out)
+    assert set(nba.atoms) == {"p1", "F1"}  # GFp1 is G F p1; F1 is an atom
+
+
+def test_exclusive_ap_groups(capsys: pytest.CaptureFixture[str]) -> None:
+    regions = ",".join(f"R{i}" for i in range(1, 21))
+    text = " & ".join(f"GF R{i}" for i in range(1, 20)) + " & G !R20"
+    assert main(["translate", text]) == 4  # 2**20 letters: over the alphabet budget
+    assert "alphabet_letters" in capsys.readouterr().err
+    assert main(["translate", "--exclusive-ap", regions, text]) == 0
+    nba = parse_hoa(capsys.readouterr().out)
+    assert nba.num_states == 20
+    tour = [frozenset({f"R{i}"}) for i in range(1, 20)]
+    assert accepts(nba, [], tour)
+    assert not accepts(nba, [frozenset({"R20"})], tour)
+
+
+def test_bad_exclusive_ap_and_budget_options(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["translate", "--exclusive-ap", "a", "F a"])
+    assert exc.value.code == 2
+    assert "two or more atom names" in capsys.readouterr().err
+    assert main(["translate", "--exclusive-ap", "a,b", "--exclusive-ap", "b,c", "F a"]) == 2
+    assert "in two groups" in capsys.readouterr().err
+    assert main(["translate", "--budget", "automaton_states=2", "F a & F b"]) == 4
+    assert "automaton_states" in capsys.readouterr().err

@@ -120,6 +120,15 @@ class MetricsAccumulator:
         self._done: list[list[bool]] = [[] for _ in range(n)]
         self._cache: RemainingCache = {}
 
+    def retask(self, model: SimModel) -> None:
+        """Use ``model`` from now on: a robot's task changed or a cell was blocked at run
+        time (the live view). Acceptance is then judged by the robots' new tasks and
+        collisions against the new obstacles."""
+        self._model = model
+        self._tasks = [r.task for r in model.robots]
+        self._field = obstacle_field(model.workspace)
+        self._cache = {}
+
     def observe(self, time_s: float, geo: StepGeometry, world: WorldState) -> list[TimedEvent]:
         """Fold in one tick's distances and progress; return collision events for new contacts."""
         n = self.min_robot.shape[0]

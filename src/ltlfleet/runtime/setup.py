@@ -38,6 +38,7 @@ from ltlfleet.runtime.strategies import (
     load_strategy,
     load_wrapper,
 )
+from ltlfleet.runtime.tick_hook import TickHook
 from ltlfleet.sim.world import RobotModel, SimModel
 from ltlfleet.world import Workspace
 from ltlfleet.world.scenario import Scenario
@@ -97,7 +98,8 @@ def _compile(sc: Scenario, cache: dict[str, Task]) -> list[Task]:
     tasks = []
     for r in sc.robots:
         if r.task not in cache:
-            cache[r.task] = compile_task(ts, translate(parse(r.task)))
+            cache[r.task] = compile_task(ts, translate(parse(r.task)), budgets=sc.limits(),
+                                         what=f"product of robot {r.name}")  # fmt: skip
         tasks.append(cache[r.task])
     return tasks
 
@@ -219,6 +221,7 @@ def run_scenario(
     bus: Bus | None = None,
     on_tick: Callable[[float], None] | None = None,
     prepared: Prepared | None = None,
+    before_tick: TickHook | None = None,
 ) -> RunResult:
     """Run a scenario in-process; overrides default to the scenario's values."""
     prep = prepared or prepare(sc, strategy=strategy, scenario_dir=scenario_dir, seed=seed)
@@ -240,4 +243,5 @@ def run_scenario(
         bus=bus,
         on_tick=on_tick,
         initial_events=prep.notes,
+        before_tick=before_tick,
     )

@@ -164,13 +164,10 @@ def with_shield(scenario: Scenario, choice: str | None) -> Scenario:
 
 
 def _handler(args: argparse.Namespace) -> int:
-<<<<<<< HEAD
-    scenario = with_shield(load_scenario(args.scenario), args.shield)
-=======
     with stage(f"loading {args.scenario} (building the workspace)", quiet=args.quiet):
         scenario = load_scenario(args.scenario, budgets=budget_overrides(args))
+    scenario = with_shield(scenario, args.shield)
     check_sizes(scenario, duration_s=args.duration)
->>>>>>> main
     stem = scenario.name or args.scenario.stem
     out = args.out if args.out is not None else Path("ltlfleet-runs") / stem
     console = None if args.quiet else Console(stderr=True)

@@ -107,3 +107,22 @@ def test_a_walker_crossing_open_space_does_not_hit_the_robot(angle_deg: float) -
     on = run_scenario(_crossing(angle_deg, True))
     assert contacts(on).person == 0
     assert any(e.kind == "shield" and e.detail.startswith("evade") for e in on.events)
+
+
+def test_the_run_command_turns_the_shield_off(tmp_path: Any) -> None:
+    """``ltlfleet run --shield off``: the unshielded baseline (same scenario, contacts)."""
+    import json
+
+    import yaml
+
+    from ltlfleet.cli.main import main
+
+    path = tmp_path / "head_on.yaml"
+    path.write_text(yaml.safe_dump(_corridor(True).model_dump(mode="json", exclude_none=True)))
+    counts = {}
+    for choice in ("on", "off"):
+        out = tmp_path / choice
+        assert main(["run", str(path), "--shield", choice, "--quiet", "--out", str(out)]) == 0
+        rep = json.loads((out / "report.json").read_text())
+        counts[choice] = rep["totals"]["collisions_at_fault"]
+    assert counts == {"on": 0, "off": counts["off"]} and counts["off"] >= 1

@@ -27,6 +27,9 @@ people:
       loop: true
       start_s: 5.0
 strategy: comm-free
+# The shield's speed assumption on others (docs/shield.md, A1), from this scenario: the
+# walker walks at 0.3 m/s, the robots drive at 0.35 m/s at most.
+shield: {others_speed_max_mps: 0.5}
 duration_s: 120
 dt_s: 0.1
 seed: 2

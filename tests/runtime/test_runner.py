@@ -125,6 +125,7 @@ def test_head_on_robots_collide_under_the_nominal_controller_and_it_is_counted()
              "task": "[]<> R13 && []<> R18"},
         ],
         duration_s=30,
+        shield={"enabled": False},  # the unshielded controller (the shield stops them)
     )
     res = run_scenario(sc)
     hits = [e for e in res.events if e.kind == "collision"]

@@ -158,7 +158,7 @@ class ShieldParams(_Frozen):
     )
     evade: bool = Field(True, description="move out of the way of bodies closing in")
     evade_robots: bool = Field(
-        True, description="a robot its strategy holds still also evades robots closing in "
+        False, description="a robot its strategy holds still also evades robots closing in "
         "(people are evaded always; robots are kept off either way)"
     )
     evade_horizon_s: float = Field(2.0, gt=0, description="look-ahead of the evasion")

@@ -26,6 +26,7 @@ from ltlfleet.planning.product import (
 )
 from ltlfleet.planning.replan import PlanTable, optimal_plan, plan_table, plan_value
 from ltlfleet.planning.robots import RobotPlan, compile_robot_tasks, plan_robots
+from ltlfleet.planning.traps import avoid_regions
 
 __all__ = [
     "Plan",
@@ -33,6 +34,7 @@ __all__ = [
     "ProductGraph",
     "RobotPlan",
     "Task",
+    "avoid_regions",
     "compile_robot_tasks",
     "compile_task",
     "exclusive_regions",

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ltlfleet.automata.translate import translate
+from ltlfleet.control.shield import required_sensing_radius_m
 from ltlfleet.dynamics import UnicycleParams
 from ltlfleet.errors import ScenarioError
 from ltlfleet.geometry import Box, Point, Pose, Shape
@@ -134,11 +135,12 @@ def robot_parts(
     spec = sc.robots[i]
     ws = sc.workspace_model()
     humans = tuple(h for h in sc.human_inputs if h.robot == spec.name)
+    bounds = UnicycleParams(spec.v_max_mps, spec.w_max_radps, spec.a_max_mps2)
     ctx = AgentContext(
-        spec.name, i, UnicycleParams(spec.v_max_mps, spec.w_max_radps), spec.footprint_radius_m,
-        spec.sensing_radius_m, task, ws, sc.transition_system(),
-        tuple(r.centre for r in ws.regions), sc.dt_s, sc.gamma, sc.nominal, sc.mpc,
-        sc.local_comm, sc.mic, humans, sc.seed if seed is None else seed,
+        spec.name, i, bounds, spec.footprint_radius_m, spec.sensing_radius_m, task, ws,
+        sc.transition_system(), tuple(r.centre for r in ws.regions), sc.dt_s, sc.gamma,
+        sc.nominal, sc.mpc, sc.local_comm, sc.mic, humans, sc.seed if seed is None else seed,
+        sc.shield,
     )  # fmt: skip
     plan = optimal_plan(task, sc.start_region(i), gamma=sc.gamma, robot=spec.name)
     name = strategy or sc.strategy
@@ -153,6 +155,23 @@ def robot_parts(
             notes = (str(exc),)
     start = Pose(spec.start.x_m, spec.start.y_m, spec.start.theta_rad)
     return RobotParts(ctx, strat, label, plan, start, source, notes)
+
+
+def shield_notes(sc: Scenario, contexts: list[AgentContext]) -> list[TimedEvent]:
+    """A ``shield`` note for each robot whose sensing radius is below what the shield's
+    guarantee assumes against the largest robot or person of the scenario."""
+    if not sc.shield.enabled:
+        return []
+    other = max([r.footprint_radius_m for r in sc.robots] + [p.radius_m for p in sc.people])
+    out = []
+    for ctx in contexts:
+        need = required_sensing_radius_m(ctx.bounds, sc.shield, radius_m=ctx.footprint_radius_m,
+                                         other_radius_m=other, dt_s=sc.dt_s)  # fmt: skip
+        if ctx.sensing_radius_m < need:
+            out.append(TimedEvent(0.0, ctx.name, "shield", (
+                f"assumption: sensing radius {ctx.sensing_radius_m:g} m is below the "
+                f"{need:.2f} m the guarantee needs (docs/shield.md)")))  # fmt: skip
+    return out
 
 
 def prepare(
@@ -182,6 +201,7 @@ def prepare(
         names.append(part.label)
     people = tuple(person_model(p, ws) for p in sc.people)
     model = SimModel(ws, tuple(robots), people, sc.dt_s)
+    notes += shield_notes(sc, contexts)
     seeds = tuple(
         p.motion.seed if isinstance(p.motion, RandomWalkMotion) else None for p in sc.people
     )

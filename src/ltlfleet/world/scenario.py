@@ -28,6 +28,7 @@ from ltlfleet.world.config import (
     MpcParams,
     NominalParams,
     RuntimeParams,
+    ShieldParams,
     Strategy,
 )
 from ltlfleet.world.grid import grid_workspace
@@ -63,6 +64,7 @@ class Scenario(_Frozen):
     mpc: MpcParams = Field(default_factory=lambda: MpcParams.model_validate({}))
     local_comm: LocalCommParams = Field(default_factory=lambda: LocalCommParams.model_validate({}))
     mic: MicParams = Field(default_factory=lambda: MicParams.model_validate({}))
+    shield: ShieldParams = Field(default_factory=lambda: ShieldParams.model_validate({}))
     human_inputs: list[HumanInputSpec] = Field(default_factory=list)
     runtime: RuntimeParams = Field(default_factory=lambda: RuntimeParams.model_validate({}))
     gamma: float = Field(10.0, gt=0, description="suffix weight of the plan cost")
@@ -73,6 +75,13 @@ class Scenario(_Frozen):
     budgets: dict[str, int] = Field(
         default_factory=dict, description="resource budgets raised or lowered (docs/limits.md)"
     )
+
+    @field_validator("shield", mode="before")
+    @classmethod
+    def _shield_switch(cls, value: object) -> object:
+        """``shield: true`` / ``false`` is short for ``shield: {enabled: ...}``."""
+        return {"enabled": value} if isinstance(value, bool) else value
+
     # Caches remember what they were built from, so a model_copy(update=...) that changes
     # the workspace or the connectivity never sees a stale model.
     _workspace: tuple[WorkspaceSpec, Workspace] | None = PrivateAttr(None)

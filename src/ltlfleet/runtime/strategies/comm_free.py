@@ -58,7 +58,7 @@ from ltlfleet.coordination.people import crossing_ahead
 from ltlfleet.coordination.standoff import cut_regions
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Box, Point, Pose, Shape
-from ltlfleet.planning import Plan
+from ltlfleet.planning import Plan, avoid_regions
 from ltlfleet.runtime.strategies import (
     AgentContext,
     Decision,
@@ -135,8 +135,8 @@ def mpc_problem_for(
         MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps, d.vy_mps)
         for d in sensed[:max_sensed]
     )
-    traps_idx = sorted(ctx.task.trap_regions(obs.buchi)) if obs.buchi else []
-    traps = tuple(ctx.workspace.regions[i].shape for i in traps_idx if i != target)
+    traps_idx = sorted(avoid_regions(ctx.task, obs.buchi, obs.region)) if obs.buchi else []
+    traps = tuple(ctx.workspace.regions[i].shape for i in traps_idx)
     region = ctx.workspace.regions[target]
     static = _nearest(static_shapes(ctx), p, reach, max_static)
     near_traps = _nearest(traps, p, reach, max_traps)
@@ -301,7 +301,7 @@ class CommFreeStrategy:
         """No tick of motion onto a wall, out of the workspace or into a trap region."""
         cmd = wall_stop(ctx.workspace, obs.pose, cmd, footprint_m=ctx.footprint_radius_m,
                         dt_s=ctx.dt_s)
-        traps = ctx.task.trap_regions(obs.buchi) if obs.buchi else frozenset()
+        traps = avoid_regions(ctx.task, obs.buchi, obs.region) if obs.buchi else frozenset()
         return trap_stop(ctx.workspace, obs.pose, cmd, traps, dt_s=ctx.dt_s)
 
 

@@ -15,6 +15,7 @@ suffix[0], V_P, trap regions).
 ['R15']
 """
 
+from ltlfleet.planning.drivable import compile_drivable, drivable_system
 from ltlfleet.planning.explain import explain_infeasible
 from ltlfleet.planning.plan import Plan
 from ltlfleet.planning.product import ProductGraph, Task, compile_task, with_obstacles
@@ -27,8 +28,10 @@ __all__ = [
     "ProductGraph",
     "RobotPlan",
     "Task",
+    "compile_drivable",
     "compile_robot_tasks",
     "compile_task",
+    "drivable_system",
     "explain_infeasible",
     "optimal_plan",
     "plan_robots",

@@ -10,7 +10,8 @@ from dataclasses import dataclass
 
 from ltlfleet.automata.translate import translate
 from ltlfleet.planning.plan import Plan
-from ltlfleet.planning.product import Task, compile_task
+from ltlfleet.planning.drivable import compile_drivable
+from ltlfleet.planning.product import Task
 from ltlfleet.planning.replan import optimal_plan
 from ltlfleet.world.scenario import Scenario
 
@@ -38,7 +39,7 @@ def compile_robot_tasks(scenario: Scenario) -> tuple[Task, ...]:
     out = []
     for i, robot in enumerate(scenario.robots):
         if robot.task not in by_text:
-            by_text[robot.task] = compile_task(ts, translate(scenario.task_formula(i)))
+            by_text[robot.task] = compile_drivable(ts, translate(scenario.task_formula(i)))
         out.append(by_text[robot.task])
     return tuple(out)
 

@@ -38,7 +38,7 @@ from ltlfleet.control.nominal import advance_progress, start_progress
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError, LtlfleetError
 from ltlfleet.logic import parse
-from ltlfleet.planning import compile_task, optimal_plan
+from ltlfleet.planning import compile_drivable, optimal_plan
 from ltlfleet.runtime import codec
 from ltlfleet.runtime.agent import TOPIC_PREFIX, Agent
 from ltlfleet.runtime.bus import LivelinessBus, wait_for_sample
@@ -65,7 +65,7 @@ def prepare_agent(
 ) -> RobotParts:
     """Compile and plan one robot's task and build its strategy (as ``setup.prepare`` does)."""
     i = sc.robot_index(robot)
-    task = compile_task(sc.transition_system(), translate(parse(sc.robots[i].task)))
+    task = compile_drivable(sc.transition_system(), translate(parse(sc.robots[i].task)))
     return robot_parts(sc, i, task, strategy=strategy, scenario_dir=scenario_dir, seed=seed)
 
 

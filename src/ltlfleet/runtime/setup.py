@@ -25,7 +25,7 @@ from ltlfleet.errors import ScenarioError
 from ltlfleet.geometry import Box, Point, Pose, Shape
 from ltlfleet.humans.walkers import GoalSeeking, PersonModel, RandomWalk, ScriptedWalk, WalkerSpec
 from ltlfleet.logic import parse
-from ltlfleet.planning import Plan, Task, compile_task, optimal_plan
+from ltlfleet.planning import Plan, Task, compile_drivable, optimal_plan
 from ltlfleet.runtime.agent import TimedEvent
 from ltlfleet.runtime.bus import Bus
 from ltlfleet.runtime.runner import RunResult, run
@@ -96,7 +96,7 @@ def _compile(sc: Scenario, cache: dict[str, Task]) -> list[Task]:
     tasks = []
     for r in sc.robots:
         if r.task not in cache:
-            cache[r.task] = compile_task(ts, translate(parse(r.task)))
+            cache[r.task] = compile_drivable(ts, translate(parse(r.task)))
         tasks.append(cache[r.task])
     return tasks
 
@@ -134,7 +134,7 @@ def robot_parts(
     humans = tuple(h for h in sc.human_inputs if h.robot == spec.name)
     ctx = AgentContext(
         spec.name, i, UnicycleParams(spec.v_max_mps, spec.w_max_radps), spec.footprint_radius_m,
-        spec.sensing_radius_m, task, ws, sc.transition_system(),
+        spec.sensing_radius_m, task, ws, task.ts,
         tuple(r.centre for r in ws.regions), sc.dt_s, sc.gamma, sc.nominal, sc.mpc,
         sc.local_comm, sc.mic, humans, sc.seed if seed is None else seed,
     )  # fmt: skip

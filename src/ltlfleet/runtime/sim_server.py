@@ -38,7 +38,7 @@ from ltlfleet.dynamics import Command, UnicycleParams, saturate
 from ltlfleet.errors import FormatError, LtlfleetError
 from ltlfleet.geometry import Point, Pose
 from ltlfleet.logic import parse
-from ltlfleet.planning import Plan, Task, compile_task, optimal_plan
+from ltlfleet.planning import Plan, Task, compile_drivable, optimal_plan
 from ltlfleet.runtime import codec
 from ltlfleet.runtime.agent import TimedEvent
 from ltlfleet.runtime.bus import LivelinessBus, wait_for_sample
@@ -77,7 +77,7 @@ def world_model(sc: Scenario, *, strategy: str | None = None) -> WorldSide:
     humans = {h.robot for h in sc.human_inputs}
     for i, spec in enumerate(sc.robots):
         if spec.task not in cache:
-            cache[spec.task] = compile_task(ts, translate(parse(spec.task)))
+            cache[spec.task] = compile_drivable(ts, translate(parse(spec.task)))
         task = cache[spec.task]
         start = Pose(spec.start.x_m, spec.start.y_m, spec.start.theta_rad)
         bounds = UnicycleParams(spec.v_max_mps, spec.w_max_radps)

@@ -7,6 +7,13 @@ past are free, so it never cuts the corner of a blocked cell. Polygon regions ar
 adjacent to any region they share an edge with. There are no self-loops: a plan is a
 sequence of moves, each to a different region.
 
+Every move also knows its *side regions* (:meth:`TransitionSystem.side_regions`): the
+other regions that the straight segment between the two centres touches. A grid
+diagonal passes the corner point of its two orthogonal cells, so a robot tracking it
+with any heading error may enter one of them; a polygon move may cut a third region.
+The task-aware filter :mod:`ltlfleet.planning.drivable` keeps a move only where
+entering its side regions is harmless for the task.
+
 The adjacency is a ``scipy.sparse.csr_matrix`` (rows are sources), read-only.
 """
 
@@ -21,11 +28,14 @@ import numpy as np
 import numpy.typing as npt
 import scipy.sparse as sp
 
+from ltlfleet.geometry import Point, distance_segment_shape
 from ltlfleet.world.polygons import adjacent_pairs
 from ltlfleet.world.regions import Workspace
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
+
+_TOUCH_M = 1e-9  # a segment this close to a region touches it (shared corners and edges)
 
 
 def _readonly(a: npt.NDArray[Any]) -> npt.NDArray[Any]:
@@ -43,6 +53,7 @@ class TransitionSystem:
     adjacency: sp.csr_matrix
     blocked: frozenset[int] = frozenset()
     connectivity: int = 4
+    sides: dict[tuple[int, int], tuple[int, ...]] = field(default_factory=dict)
     _index: dict[str, int] = field(default_factory=dict, repr=False)
     _carriers: dict[str, IntArray] = field(default_factory=dict, repr=False)
 
@@ -109,6 +120,29 @@ class TransitionSystem:
                 masks[i] = sum(bit[a] for a in lab & wanted)
         return masks
 
+    def side_regions(self, i: int, j: int) -> tuple[int, ...]:
+        """The regions other than ``i`` and ``j`` that the move ``i -> j`` passes (touches)."""
+        return self.sides.get((i, j), ())
+
+    def with_moves_removed(self, moves: Iterable[tuple[int, int]]) -> TransitionSystem:
+        """A copy without the moves ``(i, j)`` listed (the regions stay)."""
+        drop = {(int(i), int(j)) for i, j in moves}
+        if not drop:
+            return self
+        coo = self.adjacency.tocoo()
+        keep = np.array(
+            [(int(r), int(c)) not in drop for r, c in zip(coo.row, coo.col, strict=True)],
+            dtype=bool,
+        )
+        adj = sp.csr_matrix(
+            (coo.data[keep], (coo.row[keep], coo.col[keep])), shape=self.adjacency.shape
+        )
+        _freeze(adj)
+        sides = {m: s for m, s in self.sides.items() if m not in drop}
+        return TransitionSystem(
+            self.names, self.labels, self.centres, adj, self.blocked, self.connectivity, sides
+        )
+
     def path_cost(self, path: Sequence[int]) -> float:
         return float(sum(self.move_cost(a, b) for a, b in itertools.pairwise(path)))
 
@@ -124,6 +158,7 @@ class TransitionSystem:
             _mask_adjacency(self.adjacency, extra),
             self.blocked | extra,
             self.connectivity,
+            {m: s for m, s in self.sides.items() if extra.isdisjoint(m)},
         )
 
 
@@ -140,6 +175,36 @@ def _mask_adjacency(adj: sp.csr_matrix, blocked: Iterable[int]) -> sp.csr_matrix
 def _freeze(m: sp.csr_matrix) -> None:
     for arr in (m.data, m.indices, m.indptr):
         arr.setflags(write=False)
+
+
+def _grid_sides(src: IntArray, dst: IntArray, first: int, cols: int) -> dict[tuple[int, int], tuple[int, ...]]:
+    """The two orthogonal cells of every diagonal grid move (the cells its corner touches)."""
+    out: dict[tuple[int, int], tuple[int, ...]] = {}
+    for a, b in zip(src.tolist(), dst.tolist(), strict=True):
+        ra, ca = divmod(a - first, cols)
+        rb, cb = divmod(b - first, cols)
+        if ra != rb and ca != cb:
+            out[(a, b)] = (ra * cols + cb + first, rb * cols + ca + first)
+    return out
+
+
+def _polygon_sides(
+    ws: Workspace, centres: FloatArray, pairs: Iterable[tuple[int, int]]
+) -> dict[tuple[int, int], tuple[int, ...]]:
+    """Per polygon move, the other regions its centre-to-centre segment touches."""
+    out: dict[tuple[int, int], tuple[int, ...]] = {}
+    for i, j in pairs:
+        a = Point(float(centres[i, 0]), float(centres[i, 1]))
+        b = Point(float(centres[j, 0]), float(centres[j, 1]))
+        hit = tuple(
+            k
+            for k, r in enumerate(ws.regions)
+            if k not in (i, j) and distance_segment_shape(a, b, r.shape) <= _TOUCH_M
+        )
+        if hit:
+            out[(i, j)] = hit
+            out[(j, i)] = hit
+    return out
 
 
 def _grid_moves(ws: Workspace, connectivity: int) -> tuple[IntArray, IntArray]:
@@ -178,16 +243,19 @@ def transition_system(workspace: Workspace, *, connectivity: Literal[4, 8] = 4) 
     src_parts: list[IntArray] = []
     dst_parts: list[IntArray] = []
     grid_cells: range = range(0)
+    sides: dict[tuple[int, int], tuple[int, ...]] = {}
     if workspace.grid is not None:
         g = workspace.grid
         grid_cells = range(g.first, g.first + g.rows * g.cols)
         s, d = _grid_moves(workspace, connectivity)
         src_parts.append(s)
         dst_parts.append(d)
+        sides.update(_grid_sides(s, d, g.first, g.cols))
     others = [i for i in range(n) if i not in grid_cells]
     pairs = adjacent_pairs(workspace.regions, others)
     pairs = [(i, j) for i, j in pairs if i not in workspace.blocked and j not in workspace.blocked]
     if pairs:
+        sides.update(_polygon_sides(workspace, centres, pairs))
         both = {(i, j) for i, j in pairs} | {(j, i) for i, j in pairs}
         arr = np.array(sorted(both), dtype=np.int64)
         src_parts.append(arr[:, 0])
@@ -207,4 +275,5 @@ def transition_system(workspace: Workspace, *, connectivity: Literal[4, 8] = 4) 
         adj,
         workspace.blocked,
         connectivity,
+        sides,
     )

@@ -22,7 +22,18 @@ Two pure pieces, with the state kept outside them:
   prefix is run once, then the suffix cycle forever. :func:`advance_progress` moves it
   on when the robot enters a region; entering a region that is neither the target nor
   the region last reached marks the progress as ``deviated`` (a strategy then
-  replans). Completed suffix cycles are counted in ``laps``.
+  replans), unless the caller says the entry keeps the plan (a side region of the
+  current move, see :mod:`ltlfleet.planning.drivable`). Completed suffix cycles are
+  counted in ``laps``.
+
+* :func:`route_guard` -- the tracking never cuts back: a command whose next pose
+  (exactly, by the unicycle step) would lie in a region other than the ones the route
+  allows now (:func:`route_regions`: where the robot is, the target, and the side
+  regions of the current move) loses its forward speed and only turns. With the
+  turn-then-go law a robot that has just crossed into its target near the boundary,
+  turning for the next waypoint, would otherwise arc back into the region it left
+  (for ``[](A -> X(!A U B))`` that loses the task). Turning on the spot moves no centre,
+  so the robot enters no region the route does not allow.
 
 Plan conventions accepted (both occur in the literature): the suffix may or may not
 repeat its first region at its end, and the prefix may or may not start with the
@@ -33,11 +44,11 @@ is not a move.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
-from ltlfleet.dynamics import Command, UnicycleParams
+from ltlfleet.dynamics import Command, UnicycleParams, step_unicycle
 from ltlfleet.geometry import Point, Pose, wrap_angle
 from ltlfleet.world.config import NominalParams
 
@@ -49,6 +60,8 @@ __all__ = [
     "advance_progress",
     "nominal_command",
     "nominal_waypoint",
+    "route_guard",
+    "route_regions",
     "start_progress",
 ]
 
@@ -141,11 +154,17 @@ class PlanProgress:
     deviated: bool = False
     previous: int | None = None
     here: int | None = None
+    cornering: bool = False  # ``here`` is a side region of the move last -> target
 
     @property
     def stepped_back(self) -> bool:
         """Whether the robot is back in the route region before ``last`` (it should return)."""
-        return self.here is not None and self.here != self.last and not self.deviated
+        return (
+            self.here is not None
+            and self.here != self.last
+            and not self.deviated
+            and not self.cornering
+        )
 
     @property
     def target(self) -> int:
@@ -211,31 +230,83 @@ def _skip_reached(p: PlanProgress) -> PlanProgress:
     return p
 
 
-def advance_progress(progress: PlanProgress, region_entered: int) -> PlanProgress:
+def advance_progress(
+    progress: PlanProgress,
+    region_entered: int,
+    *,
+    sides: Sequence[int] = (),
+    keeps_plan: bool = True,
+) -> PlanProgress:
     """The progress after the robot enters ``region_entered``.
 
     Reaching the target moves on to the next one (a lap is counted when the cycle's
     last region is reached); going back to the region last reached changes nothing;
-    stepping back into the route region before it (a robot avoiding someone on a
-    boundary) is tolerated and recorded in ``here``; any other region marks the
-    progress ``deviated``. This keeps a robot that chatters across a region boundary
-    from replanning on every crossing.
+    entering one of ``sides`` (the side regions of the move to the target) is tolerated
+    as cornering; stepping back into the route region before it (a robot avoiding
+    someone on a boundary) is tolerated and recorded in ``here``; any other region
+    marks the progress ``deviated``, and so does any entry other than the target's when
+    the caller says it does not ``keeps_plan`` (the tracked Büchi set left the plan's).
+    This keeps a robot that chatters across a region boundary from replanning on every
+    crossing.
     """
     if region_entered == progress.target:
         if progress.in_suffix and len(progress.cycle) == 1:  # arrived where it stays
             return replace(
-                progress, last=region_entered, laps=progress.laps + 1, deviated=False, here=None
-            )
+                progress, last=region_entered, laps=progress.laps + 1, deviated=False,
+                here=None, cornering=False,
+            )  # fmt: skip
         moved = _step_index(
             replace(
-                progress, previous=progress.last, last=region_entered, deviated=False, here=None
-            )
+                progress, previous=progress.last, last=region_entered, deviated=False,
+                here=None, cornering=False,
+            )  # fmt: skip
         )
         return _skip_reached(moved)
+    if not keeps_plan:
+        return replace(progress, deviated=True, here=region_entered, cornering=False)
     if region_entered == progress.last:
         if progress.deviated or progress.here is not None:
-            return replace(progress, deviated=False, here=None)
+            return replace(progress, deviated=False, here=None, cornering=False)
         return progress
+    if region_entered in sides and not progress.deviated:
+        return replace(progress, here=region_entered, cornering=True)
     if region_entered == progress.previous and not progress.deviated:
-        return replace(progress, here=region_entered)  # one step back: drive on, no replan
-    return replace(progress, deviated=True, here=region_entered)
+        return replace(progress, here=region_entered, cornering=False)  # one step back
+    return replace(progress, deviated=True, here=region_entered, cornering=False)
+
+
+def route_regions(progress: PlanProgress, sides: Sequence[int] = ()) -> frozenset[int]:
+    """The regions the robot may be in next tick: where it is, where it heads, ``sides``.
+
+    ``sides`` are the side regions of the move ``last -> target`` (harmless by the
+    task-aware filter). The region the robot just left is not among them unless it is
+    where the route sends it back (a step back).
+    """
+    here = progress.here if progress.here is not None else progress.last
+    heading = progress.last if progress.stepped_back else progress.target
+    return frozenset((here, heading, *sides))
+
+
+def route_guard(
+    pose: Pose,
+    cmd: Command,
+    allowed: frozenset[int],
+    region_at: Callable[[Point], int | None],
+    *,
+    dt_s: float,
+    bounds: UnicycleParams,
+) -> Command:
+    """``cmd`` without forward speed if the next pose would be in a region not ``allowed``.
+
+    >>> from ltlfleet.dynamics import UnicycleParams
+    >>> at = lambda p: 0 if p.x_m < 1.0 else 1
+    >>> route_guard(Pose(0.99, 0, 0), Command(0.3, 0.1), frozenset({0}), at,
+    ...             dt_s=0.1, bounds=UnicycleParams())
+    Command(v_mps=0.0, w_radps=0.1)
+    """
+    if cmd.v_mps == 0.0:
+        return cmd
+    nxt = step_unicycle(pose, cmd, dt_s=dt_s, params=bounds)
+    if region_at(nxt.point) in allowed:
+        return cmd
+    return Command(0.0, cmd.w_radps)

@@ -15,6 +15,21 @@ strategy's memory, the messages received -- and runs its strategy once per tick:
    ``fleet/robot/<name>/<channel>``, and returns the command and the time-stamped
    events.
 
+Tracking and recovery (the agent's part, so that every strategy has it):
+
+* Every region entered that is not the route's target is reported as a ``deviation``
+  event, saying whether the tracked Büchi set keeps the plan's
+  (:func:`~ltlfleet.runtime.recovery.keeps_plan`); a side region of the current move
+  (harmless by :mod:`ltlfleet.planning.drivable`) or a step back that keeps it is
+  tolerated, anything else marks the progress deviated and the strategy replans.
+* In a blocked region or outside every region the strategy is not asked (no plan starts
+  there): one ``recovery`` event, and the agent drives to the nearest free region from
+  which the task is still satisfiable (:mod:`ltlfleet.runtime.recovery`), then replans.
+* A strategy that finds no accepting run (``InfeasibleTaskError``) does not end the run:
+  the robot stops that tick with a ``hold`` event saying why.
+* Once the task is lost (a trap state: no accepting run remains) the robot stops for
+  good and one ``task_lost`` event says so; the other robots go on.
+
 The agent does not care which bus it has (in-process or Zenoh): it only publishes
 bytes and drains subscriptions. It hears only its neighbours: a message whose sender
 is not among the robots it senses this tick is dropped, as the paper's neighbour set
@@ -28,9 +43,11 @@ from typing import Any
 
 from ltlfleet.control.nominal import PlanProgress, advance_progress, start_progress
 from ltlfleet.dynamics import Command
+from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import Pose
-from ltlfleet.planning import Plan
+from ltlfleet.planning import Plan, optimal_plan
 from ltlfleet.runtime.bus import Bus, Subscription
+from ltlfleet.runtime.recovery import keeps_plan, recoverable, recovery_command, recovery_target
 from ltlfleet.runtime.strategies import (
     AgentContext,
     Event,
@@ -100,6 +117,11 @@ class Agent:
             bus.subscribe(f"{TOPIC_PREFIX}/*/{ch}") for ch in strategy.channels
         ]
         self._inbox: list[Received] = []
+        self.where: int | None = region  # the region the robot is in now (None: off the map)
+        self._route_buchi = self.buchi  # the Büchi set along the route (at ``progress.last``)
+        self._recovering: int | None = None  # the region it recovers to, if any
+        self._lost = False
+        self._hold_reason: str | None = None
 
     @property
     def laps(self) -> int:
@@ -115,12 +137,73 @@ class Agent:
                 if sender != self.ctx.name:
                     self._inbox.append(Received(channel, sender, sample.payload))
 
-    def _track(self, pose: Pose) -> None:
-        region = self.ctx.workspace.region_index_at(pose.point)
-        if region is not None and region != self.region:
-            self.region = region
-            self.buchi = self.ctx.task.advance(self.buchi, region)
-            self.progress = advance_progress(self.progress, region)
+    def _track(self, pose: Pose) -> list[Event]:
+        """Update region, Büchi set and progress; a ``deviation`` event per off-route entry."""
+        ctx = self.ctx
+        region = ctx.workspace.region_index_at(pose.point)
+        self.where = region
+        if region is None or region == self.region:
+            return []
+        before = self.progress
+        self.region = region
+        self.buchi = ctx.task.advance(self.buchi, region)
+        if region == before.target and not before.deviated:
+            self.progress = advance_progress(before, region)
+            self._route_buchi = self.buchi
+            return []
+        keeps = keeps_plan(ctx.task, self._route_buchi, self.buchi, before.target)
+        sides = ctx.ts.side_regions(before.last, before.target)
+        self.progress = advance_progress(before, region, sides=sides, keeps_plan=keeps)
+        if region == before.target:  # back on the route after a deviation
+            self._route_buchi = self.buchi
+        names = ctx.ts.names
+        verdict = "keeps the plan's" if keeps else "left the plan's"
+        detail = (
+            f"entered {names[region]} off the plan (move {names[before.last]} -> "
+            f"{names[before.target]}): the tracked Büchi set {verdict}"
+        )
+        return [Event("deviation", detail)]
+
+    def _set_plan(self, plan: Plan) -> None:
+        self.laps_done += self.progress.laps
+        self.plan = plan
+        here = self.region if self.region is not None else plan.start
+        self.progress = start_progress(plan, here)
+        self._route_buchi = self.buchi
+        self.replans += 1
+
+    def _unexpected(self, pose: Pose) -> tuple[Command, list[Event]] | None:
+        """Recovery from a blocked region or off the map; None when the robot is free."""
+        ctx, where = self.ctx, self.where
+        if where is not None and where not in ctx.workspace.blocked:
+            if self._recovering is None:
+                return None
+            self._recovering = None  # back in a free region: plan from here
+            try:
+                plan = optimal_plan(ctx.task, where, self.buchi, gamma=ctx.gamma)
+            except InfeasibleTaskError:
+                return None  # a trap state: the lost test stops it
+            self._set_plan(plan)
+            self.memory = self.strategy.initial_memory()
+            return None if self._lost_now() else (Command(), [Event("replan", "recovered")])
+        events: list[Event] = []
+        if self._recovering is None:
+            target = recovery_target(ctx, pose, self.buchi)
+            if target is None:
+                return Command(), []  # nowhere to go: the lost test reports it
+            self._recovering = target
+            what = "outside every region" if where is None else f"in blocked {ctx.ts.names[where]}"
+            detail = f"{what}: recovering to {ctx.ts.names[target]}"
+            events.append(Event("recovery", detail))
+        return recovery_command(ctx, pose, self._recovering), events
+
+    def _lost_now(self) -> bool:
+        if self.where is not None and self.where in self.ctx.workspace.blocked:
+            return not recoverable(self.ctx, self.buchi)
+        return not self.buchi or (
+            self.where is not None
+            and not self.ctx.task.potential(self.where, self.buchi) < float("inf")
+        )
 
     def step(
         self,
@@ -130,38 +213,50 @@ class Agent:
         human: Command | None = None,
     ) -> AgentStep:
         """Run the strategy on this tick's sensing; return the command and events."""
-        self._track(pose)
+        events: list[Event] = self._track(pose)
+        unexpected = None if self._lost else self._unexpected(pose)
+        if self._lost or self._lost_now():
+            if not self._lost:
+                where = "off the map" if self.where is None else self.ctx.ts.names[self.where]
+                events.append(Event("task_lost", f"no accepting run remains from {where}: stopped"))
+            self._lost = True
+            unexpected = (Command(), [])
+        if unexpected is not None:
+            self._inbox.clear()
+            self.last_command = unexpected[0]
+            return self._stamped(time_s, unexpected[0], [*events, *unexpected[1]], False, False)
         messages: tuple[Received, ...] = ()
         if self._inbox:
             near = {d.name for d in detections.robots}
             messages = tuple(m for m in self._inbox if m.sender in near)
             self._inbox.clear()
         obs = Observation(
-            time_s,
-            pose,
-            self.last_command,
-            self.region,
-            self.buchi,
-            self.progress,
-            detections.robots,
-            detections.people,
-            messages,
-            human,
-        )
-        decision = self.strategy.decide(self.ctx, obs, self.memory)
+            time_s, pose, self.last_command, self.region, self.buchi, self.progress,
+            detections.robots, detections.people, messages, human,
+        )  # fmt: skip
+        try:
+            decision = self.strategy.decide(self.ctx, obs, self.memory)
+        except InfeasibleTaskError as exc:  # no accepting run from here: stop, do not abort
+            if str(exc) != self._hold_reason:
+                self._hold_reason = str(exc)
+                events.append(Event("hold", f"{exc}: stopped"))
+            self.last_command = Command()
+            return self._stamped(time_s, Command(), events, False, False)
+        self._hold_reason = None
         self.memory = decision.memory
-        events: list[Event] = list(decision.events)
+        events += decision.events
         replanned = decision.plan is not None
         if decision.plan is not None:
-            self.laps_done += self.progress.laps
-            self.plan = decision.plan
-            here = self.region if self.region is not None else decision.plan.start
-            self.progress = start_progress(decision.plan, here)
-            self.replans += 1
+            self._set_plan(decision.plan)
             if not any(e.kind == "replan" for e in events):
                 events.append(Event("replan"))
         for out in decision.outgoing:
             self.bus.publish(topic_for(self.ctx.name, out.channel), out.payload)
         self.last_command = decision.command
+        return self._stamped(time_s, decision.command, events, decision.human_driven, replanned)
+
+    def _stamped(
+        self, time_s: float, cmd: Command, events: list[Event], human: bool, replanned: bool
+    ) -> AgentStep:
         stamped = tuple(TimedEvent(time_s, self.ctx.name, e.kind, e.detail) for e in events)
-        return AgentStep(decision.command, stamped, decision.human_driven, replanned)
+        return AgentStep(cmd, stamped, human, replanned)

@@ -119,6 +119,8 @@ EventKind = Literal[
     "agent_lost",
     "agent_rejoined",
     "veto",
+    "recovery",
+    "task_lost",
 ]
 
 

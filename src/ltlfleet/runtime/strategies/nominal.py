@@ -23,10 +23,12 @@ from ltlfleet.control.nominal import (
     PlanProgress,
     nominal_command,
     nominal_waypoint,
+    route_guard,
+    route_regions,
     start_progress,
 )
 from ltlfleet.dynamics import Command
-from ltlfleet.geometry import Pose
+from ltlfleet.geometry import Pose, wrap_angle
 from ltlfleet.planning import optimal_plan
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation
 
@@ -89,9 +91,9 @@ class NominalStrategy:
         region = obs.region
         if progress.deviated and region is not None:
             plan = optimal_plan(ctx.task, region, obs.buchi, gamma=ctx.gamma)
-            event = Event("deviation", f"off route in {ctx.ts.names[region]}")
+            event = Event("replan", f"off route in {ctx.ts.names[region]}: replanned from there")
             fresh = start_progress(plan, region)
-            cmd, passed = nominal_drive(ctx, obs.pose, fresh, memory)
+            cmd, passed = nominal_drive(ctx, obs.pose, fresh, None)  # its centre first
             return Decision(cmd, passed, plan, (event,))
         cmd, passed = nominal_drive(ctx, obs.pose, progress, memory)
         return Decision(cmd, passed)
@@ -102,10 +104,24 @@ def nominal_drive(
 ) -> tuple[Command, int | None]:
     """The nominal command along ``progress`` and the updated passed-centre memory.
 
-    Other strategies call this when nothing needs avoiding.
+    Other strategies call this when nothing needs avoiding. The command goes through
+    :func:`~ltlfleet.control.nominal.route_guard`: it never moves the robot into a
+    region its route does not allow next (it turns on the spot instead), unless the
+    robot already heads straight at the waypoint (within ``_STRAIGHT_RAD``) -- then the
+    route itself crosses that region (a non-convex polygon) and stopping would stall.
     """
     point, passed = nominal_waypoint(progress, pose, ctx.centres, ctx.nominal, passed)
-    return nominal_command(pose, point, ctx.nominal, ctx.bounds), passed
+    cmd = nominal_command(pose, point, ctx.nominal, ctx.bounds)
+    err = wrap_angle(math.atan2(point.y_m - pose.y_m, point.x_m - pose.x_m) - pose.theta_rad)
+    if abs(err) > _STRAIGHT_RAD:
+        allowed = route_regions(progress, ctx.ts.side_regions(progress.last, progress.target))
+        cmd = route_guard(
+            pose, cmd, allowed, ctx.workspace.region_index_at, dt_s=ctx.dt_s, bounds=ctx.bounds
+        )
+    return cmd, passed
+
+
+_STRAIGHT_RAD: Final = 0.02
 
 
 def make(ctx: AgentContext) -> NominalStrategy:

@@ -122,6 +122,7 @@ class Agent:
         self._recovering: int | None = None  # the region it recovers to, if any
         self._lost = False
         self._hold_reason: str | None = None
+        self._pending: list[Event] = []  # events of region entries, for the next step
 
     @property
     def laps(self) -> int:
@@ -138,19 +139,25 @@ class Agent:
                     self._inbox.append(Received(channel, sender, sample.payload))
 
     def _track(self, pose: Pose) -> list[Event]:
-        """Update region, Büchi set and progress; a ``deviation`` event per off-route entry."""
-        ctx = self.ctx
-        region = ctx.workspace.region_index_at(pose.point)
+        """Update where the robot is from its pose; the events of any region entry."""
+        region = self.ctx.workspace.region_index_at(pose.point)
         self.where = region
-        if region is None or region == self.region:
-            return []
+        if region is not None and region != self.region:
+            self.enter(region)
+        out, self._pending = self._pending, []
+        return out
+
+    def enter(self, region: int) -> None:
+        """The robot entered ``region``: update region, Büchi set and progress; a
+        ``deviation`` event (reported at the next step) per entry off the route."""
+        ctx = self.ctx
         before = self.progress
         self.region = region
         self.buchi = ctx.task.advance(self.buchi, region)
         if region == before.target and not before.deviated:
             self.progress = advance_progress(before, region)
             self._route_buchi = self.buchi
-            return []
+            return
         keeps = keeps_plan(ctx.task, self._route_buchi, self.buchi, before.target)
         sides = ctx.ts.side_regions(before.last, before.target)
         self.progress = advance_progress(before, region, sides=sides, keeps_plan=keeps)
@@ -162,9 +169,10 @@ class Agent:
             f"entered {names[region]} off the plan (move {names[before.last]} -> "
             f"{names[before.target]}): the tracked Büchi set {verdict}"
         )
-        return [Event("deviation", detail)]
+        self._pending.append(Event("deviation", detail))
 
-    def _set_plan(self, plan: Plan) -> None:
+    def set_plan(self, plan: Plan) -> None:
+        """Follow ``plan`` from the current region (a replan): progress restarts on it."""
         self.laps_done += self.progress.laps
         self.plan = plan
         here = self.region if self.region is not None else plan.start
@@ -183,7 +191,7 @@ class Agent:
                 plan = optimal_plan(ctx.task, where, self.buchi, gamma=ctx.gamma)
             except InfeasibleTaskError:
                 return None  # a trap state: the lost test stops it
-            self._set_plan(plan)
+            self.set_plan(plan)
             self.memory = self.strategy.initial_memory()
             return None if self._lost_now() else (Command(), [Event("replan", "recovered")])
         events: list[Event] = []
@@ -215,13 +223,11 @@ class Agent:
         """Run the strategy on this tick's sensing; return the command and events."""
         events: list[Event] = self._track(pose)
         unexpected = None if self._lost else self._unexpected(pose)
-        if self._lost or self._lost_now():
-            if not self._lost:
-                where = "off the map" if self.where is None else self.ctx.ts.names[self.where]
-                events.append(Event("task_lost", f"no accepting run remains from {where}: stopped"))
+        if not self._lost and self._lost_now():
+            where = "off the map" if self.where is None else self.ctx.ts.names[self.where]
+            events.append(Event("task_lost", f"no accepting run remains from {where}: stopped"))
             self._lost = True
-            unexpected = (Command(), [])
-        if unexpected is not None:
+        if unexpected is not None and not self._lost:
             self._inbox.clear()
             self.last_command = unexpected[0]
             return self._stamped(time_s, unexpected[0], [*events, *unexpected[1]], False, False)
@@ -247,13 +253,14 @@ class Agent:
         events += decision.events
         replanned = decision.plan is not None
         if decision.plan is not None:
-            self._set_plan(decision.plan)
+            self.set_plan(decision.plan)
             if not any(e.kind == "replan" for e in events):
                 events.append(Event("replan"))
         for out in decision.outgoing:
             self.bus.publish(topic_for(self.ctx.name, out.channel), out.payload)
-        self.last_command = decision.command
-        return self._stamped(time_s, decision.command, events, decision.human_driven, replanned)
+        cmd = Command() if self._lost else decision.command  # lost: stopped for good
+        self.last_command = cmd
+        return self._stamped(time_s, cmd, events, decision.human_driven, replanned)
 
     def _stamped(
         self, time_s: float, cmd: Command, events: list[Event], human: bool, replanned: bool

@@ -34,7 +34,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ltlfleet.automata.translate import translate
-from ltlfleet.control.nominal import advance_progress, start_progress
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError, LtlfleetError
 from ltlfleet.logic import parse
@@ -83,8 +82,7 @@ class AgentSummary:
 def _sync(agent: Agent, view: WorldView) -> None:
     """Adopt the simulator's region and Büchi set (ground truth) before stepping."""
     if view.region is not None and view.region != agent.region:
-        agent.region = view.region
-        agent.progress = advance_progress(agent.progress, view.region)
+        agent.enter(view.region)
     agent.buchi = view.buchi
 
 
@@ -100,9 +98,7 @@ def _resume(agent: Agent, view: WorldView, gamma: float) -> list[Event]:
         )
     except InfeasibleTaskError as exc:
         return [Event("hold", f"rejoined in a trap: {exc}")]
-    agent.plan = plan
-    agent.progress = start_progress(plan, view.region)
-    agent.replans += 1
+    agent.set_plan(plan)
     return [Event("replan", f"resumed at t={view.time_s:g} s from region "
                             f"{agent.ctx.workspace.names[view.region]}")]  # fmt: skip
 

@@ -102,6 +102,7 @@ def nominal_waypoint(
     centres: Sequence[Point],
     params: NominalParams,
     passed: int | None,
+    via: Point | None = None,
 ) -> tuple[Point, int | None]:
     """The waypoint to drive to, and the region whose centre has been passed.
 
@@ -110,7 +111,10 @@ def nominal_waypoint(
     crosses each region well inside it rather than skimming its border (robust to
     chattering on a boundary), and it still never leaves the union of the region it is
     in and the next one: both legs are segments inside a convex union of adjacent cells.
-    ``passed`` is the caller's memory (start with None).
+    ``passed`` is the caller's memory (start with None). ``via``, if given, replaces
+    the next target's centre on the second leg: the caller passes the move's via point
+    (:meth:`~ltlfleet.world.TransitionSystem.via_point`) while the straight line to the
+    centre would cut another region.
     """
     last = progress.last
     if progress.stepped_back:
@@ -120,7 +124,7 @@ def nominal_waypoint(
         if math.hypot(c.x_m - pose.x_m, c.y_m - pose.y_m) > params.pass_radius_m:
             return c, passed
         passed = last
-    return centres[progress.target], passed
+    return (centres[progress.target] if via is None else via), passed
 
 
 def _collapse(seq: Sequence[int]) -> list[int]:

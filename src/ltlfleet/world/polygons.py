@@ -50,6 +50,27 @@ def shared_edge_length(a: Shape, b: Shape) -> float:
     return total
 
 
+def shared_edge(a: Shape, b: Shape) -> tuple[Point, Point] | None:
+    """The longest piece of boundary two shapes share, as its end points (None if none)."""
+    best, where = 1e-7, None
+    for p, q in _sides(a):
+        for r, s in _sides(b):
+            length = _collinear_overlap(p, q, r, s)
+            if length > best:
+                best, where = length, _overlap_ends(p, q, r, s)
+    return where
+
+
+def _overlap_ends(a: Point, b: Point, c: Point, d: Point) -> tuple[Point, Point]:
+    dx, dy = b.x_m - a.x_m, b.y_m - a.y_m
+    length = math.hypot(dx, dy)
+    ux, uy = dx / length, dy / length
+    tc = (c.x_m - a.x_m) * ux + (c.y_m - a.y_m) * uy
+    td = (d.x_m - a.x_m) * ux + (d.y_m - a.y_m) * uy
+    lo, hi = max(0.0, min(tc, td)), min(length, max(tc, td))
+    return Point(a.x_m + lo * ux, a.y_m + lo * uy), Point(a.x_m + hi * ux, a.y_m + hi * uy)
+
+
 def adjacent_pairs(regions: Sequence[Region], candidates: Iterable[int]) -> list[tuple[int, int]]:
     """Pairs (i, j), i in ``candidates``, j any other region, whose shapes share an edge."""
     out = []

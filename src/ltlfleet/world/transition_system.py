@@ -7,10 +7,17 @@ past are free, so it never cuts the corner of a blocked cell. Polygon regions ar
 adjacent to any region they share an edge with. There are no self-loops: a plan is a
 sequence of moves, each to a different region.
 
+A polygon move ``i -> j`` also has two *via points* (:meth:`TransitionSystem.via_points`):
+the midpoint of the boundary the two regions share, moved into ``i`` and into ``j``
+along the edge's normal by half the distance of that region's centre to the edge (at
+most ``_VIA_DEPTH_M``). The straight line between two polygon centroids can cut a third
+region (a corridor's centroid far from the door of a bay); the route centre -> via ->
+via -> centre crosses the shared edge head-on at its middle, well off other regions.
+
 Every move also knows its *side regions* (:meth:`TransitionSystem.side_regions`): the
-other regions that the straight segment between the two centres touches. A grid
-diagonal passes the corner point of its two orthogonal cells, so a robot tracking it
-with any heading error may enter one of them; a polygon move may cut a third region.
+other regions its route (the centre-to-centre segment, through the via point if there
+is one) touches. A grid diagonal passes the corner point of its two orthogonal cells,
+so a robot tracking it with any heading error may enter one of them.
 The task-aware filter :mod:`ltlfleet.planning.drivable` keeps a move only where
 entering its side regions is harmless for the task.
 
@@ -20,6 +27,7 @@ The adjacency is a ``scipy.sparse.csr_matrix`` (rows are sources), read-only.
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -29,13 +37,14 @@ import numpy.typing as npt
 import scipy.sparse as sp
 
 from ltlfleet.geometry import Point, distance_segment_shape
-from ltlfleet.world.polygons import adjacent_pairs
+from ltlfleet.world.polygons import adjacent_pairs, shared_edge
 from ltlfleet.world.regions import Workspace
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
 
 _TOUCH_M = 1e-9  # a segment this close to a region touches it (shared corners and edges)
+_VIA_DEPTH_M = 0.5  # how far before the shared edge a polygon move's route turns to cross it
 
 
 def _readonly(a: npt.NDArray[Any]) -> npt.NDArray[Any]:
@@ -54,6 +63,7 @@ class TransitionSystem:
     blocked: frozenset[int] = frozenset()
     connectivity: int = 4
     sides: dict[tuple[int, int], tuple[int, ...]] = field(default_factory=dict)
+    vias: dict[tuple[int, int], tuple[tuple[float, float], ...]] = field(default_factory=dict)
     _index: dict[str, int] = field(default_factory=dict, repr=False)
     _carriers: dict[str, IntArray] = field(default_factory=dict, repr=False)
 
@@ -124,6 +134,10 @@ class TransitionSystem:
         """The regions other than ``i`` and ``j`` that the move ``i -> j`` passes (touches)."""
         return self.sides.get((i, j), ())
 
+    def via_points(self, i: int, j: int) -> tuple[tuple[float, float], ...]:
+        """The route of the move ``i -> j`` between the centres (polygons; else empty)."""
+        return self.vias.get((i, j), ())
+
     def with_moves_removed(self, moves: Iterable[tuple[int, int]]) -> TransitionSystem:
         """A copy without the moves ``(i, j)`` listed (the regions stay)."""
         drop = {(int(i), int(j)) for i, j in moves}
@@ -140,8 +154,9 @@ class TransitionSystem:
         _freeze(adj)
         sides = {m: s for m, s in self.sides.items() if m not in drop}
         return TransitionSystem(
-            self.names, self.labels, self.centres, adj, self.blocked, self.connectivity, sides
-        )
+            self.names, self.labels, self.centres, adj, self.blocked, self.connectivity, sides,
+            {m: v for m, v in self.vias.items() if m not in drop},
+        )  # fmt: skip
 
     def path_cost(self, path: Sequence[int]) -> float:
         return float(sum(self.move_cost(a, b) for a, b in itertools.pairwise(path)))
@@ -159,6 +174,7 @@ class TransitionSystem:
             self.blocked | extra,
             self.connectivity,
             {m: s for m, s in self.sides.items() if extra.isdisjoint(m)},
+            {m: v for m, v in self.vias.items() if extra.isdisjoint(m)},
         )
 
 
@@ -188,23 +204,49 @@ def _grid_sides(src: IntArray, dst: IntArray, first: int, cols: int) -> dict[tup
     return out
 
 
-def _polygon_sides(
+def _via(a: Point, b: Point, edge: tuple[Point, Point]) -> tuple[Point, Point]:
+    """The via points of the move from centre ``a`` to centre ``b`` across ``edge``."""
+    p, q = edge
+    mx, my = (p.x_m + q.x_m) / 2.0, (p.y_m + q.y_m) / 2.0
+    ex, ey = q.x_m - p.x_m, q.y_m - p.y_m
+    norm = math.hypot(ex, ey)
+    nx, ny = -ey / norm, ex / norm  # unit normal of the edge
+    if (b.x_m - mx) * nx + (b.y_m - my) * ny < 0:
+        nx, ny = -nx, -ny  # pointing from a's side to b's
+    da = min(_VIA_DEPTH_M, 0.5 * abs((a.x_m - mx) * nx + (a.y_m - my) * ny))
+    db = min(_VIA_DEPTH_M, 0.5 * abs((b.x_m - mx) * nx + (b.y_m - my) * ny))
+    return Point(mx - da * nx, my - da * ny), Point(mx + db * nx, my + db * ny)
+
+
+def _polygon_routes(
     ws: Workspace, centres: FloatArray, pairs: Iterable[tuple[int, int]]
-) -> dict[tuple[int, int], tuple[int, ...]]:
-    """Per polygon move, the other regions its centre-to-centre segment touches."""
-    out: dict[tuple[int, int], tuple[int, ...]] = {}
-    for i, j in pairs:
+) -> tuple[
+    dict[tuple[int, int], tuple[int, ...]], dict[tuple[int, int], tuple[tuple[float, float], ...]]
+]:
+    """Per polygon move, the other regions its route touches, and its via points."""
+    sides: dict[tuple[int, int], tuple[int, ...]] = {}
+    vias: dict[tuple[int, int], tuple[tuple[float, float], ...]] = {}
+    for i, j in {(i, j) for i, j in pairs} | {(j, i) for i, j in pairs}:
         a = Point(float(centres[i, 0]), float(centres[i, 1]))
         b = Point(float(centres[j, 0]), float(centres[j, 1]))
+        edge = shared_edge(ws.regions[i].shape, ws.regions[j].shape)
+        route = [a, b]
+        if edge is not None:
+            va, vb = _via(a, b, edge)
+            vias[(i, j)] = ((va.x_m, va.y_m), (vb.x_m, vb.y_m))
+            route = [a, va, vb, b]
         hit = tuple(
             k
             for k, r in enumerate(ws.regions)
-            if k not in (i, j) and distance_segment_shape(a, b, r.shape) <= _TOUCH_M
+            if k not in (i, j)
+            and any(
+                distance_segment_shape(p, q, r.shape) <= _TOUCH_M
+                for p, q in itertools.pairwise(route)
+            )
         )
         if hit:
-            out[(i, j)] = hit
-            out[(j, i)] = hit
-    return out
+            sides[(i, j)] = hit
+    return sides, vias
 
 
 def _grid_moves(ws: Workspace, connectivity: int) -> tuple[IntArray, IntArray]:
@@ -244,6 +286,7 @@ def transition_system(workspace: Workspace, *, connectivity: Literal[4, 8] = 4) 
     dst_parts: list[IntArray] = []
     grid_cells: range = range(0)
     sides: dict[tuple[int, int], tuple[int, ...]] = {}
+    vias: dict[tuple[int, int], tuple[tuple[float, float], ...]] = {}
     if workspace.grid is not None:
         g = workspace.grid
         grid_cells = range(g.first, g.first + g.rows * g.cols)
@@ -255,7 +298,8 @@ def transition_system(workspace: Workspace, *, connectivity: Literal[4, 8] = 4) 
     pairs = adjacent_pairs(workspace.regions, others)
     pairs = [(i, j) for i, j in pairs if i not in workspace.blocked and j not in workspace.blocked]
     if pairs:
-        sides.update(_polygon_sides(workspace, centres, pairs))
+        poly_sides, vias = _polygon_routes(workspace, centres, pairs)
+        sides.update(poly_sides)
         both = {(i, j) for i, j in pairs} | {(j, i) for i, j in pairs}
         arr = np.array(sorted(both), dtype=np.int64)
         src_parts.append(arr[:, 0])
@@ -276,4 +320,5 @@ def transition_system(workspace: Workspace, *, connectivity: Literal[4, 8] = 4) 
         workspace.blocked,
         connectivity,
         sides,
+        vias,
     )

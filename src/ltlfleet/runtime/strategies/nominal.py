@@ -28,7 +28,7 @@ from ltlfleet.control.nominal import (
     start_progress,
 )
 from ltlfleet.dynamics import Command
-from ltlfleet.geometry import Pose, wrap_angle
+from ltlfleet.geometry import Point, Pose, distance_segment_shape, wrap_angle
 from ltlfleet.planning import optimal_plan
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation
 
@@ -110,15 +110,38 @@ def nominal_drive(
     robot already heads straight at the waypoint (within ``_STRAIGHT_RAD``) -- then the
     route itself crosses that region (a non-convex polygon) and stopping would stall.
     """
-    point, passed = nominal_waypoint(progress, pose, ctx.centres, ctx.nominal, passed)
+    allowed = route_regions(progress, ctx.ts.side_regions(progress.last, progress.target))
+    via = _via(ctx, pose, progress, allowed)
+    point, passed = nominal_waypoint(progress, pose, ctx.centres, ctx.nominal, passed, via)
     cmd = nominal_command(pose, point, ctx.nominal, ctx.bounds)
     err = wrap_angle(math.atan2(point.y_m - pose.y_m, point.x_m - pose.x_m) - pose.theta_rad)
     if abs(err) > _STRAIGHT_RAD:
-        allowed = route_regions(progress, ctx.ts.side_regions(progress.last, progress.target))
         cmd = route_guard(
             pose, cmd, allowed, ctx.workspace.region_index_at, dt_s=ctx.dt_s, bounds=ctx.bounds
         )
     return cmd, passed
+
+
+def _via(
+    ctx: AgentContext, pose: Pose, progress: PlanProgress, allowed: frozenset[int]
+) -> Point | None:
+    """Line of sight along the move's route (polygon regions; None on grids): the last of
+    its via points and the target's centre that the robot can drive to straight without
+    coming within the footprint radius of a region the route does not allow or of an
+    obstacle; the first via point if none."""
+    if progress.stepped_back:
+        return None
+    vias = ctx.ts.via_points(progress.last, progress.target)
+    if not vias:
+        return None
+    here, goal = pose.point, ctx.centres[progress.target]
+    ws = ctx.workspace
+    others = [r.shape for k, r in enumerate(ws.regions) if k not in allowed] + list(ws.obstacles)
+    clear = ctx.footprint_radius_m
+    for p in (goal, *(Point(x, y) for x, y in reversed(vias))):
+        if all(distance_segment_shape(here, p, s) > clear for s in others):
+            return None if p is goal else p
+    return Point(*vias[0])
 
 
 _STRAIGHT_RAD: Final = 0.02

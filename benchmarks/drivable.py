@@ -18,9 +18,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from support.drivable_grids import random_grid_scenario  # noqa: E402
-
-from ltlfleet.runtime.setup import run_scenario  # noqa: E402
+from ltlfleet.runtime.setup import run_scenario
+from support.drivable_grids import random_grid_scenario
 
 
 def main() -> None:
@@ -36,7 +35,9 @@ def main() -> None:
         sc = random_grid_scenario(seed, max_side=args.max_side)
         res = run_scenario(sc)
         kinds = Counter(e.kind for e in res.events)
-        off_plan = sum(1 for e in res.events if e.kind == "deviation" and "left the plan" in e.detail)
+        off_plan = sum(
+            1 for e in res.events if e.kind == "deviation" and "left the plan" in e.detail
+        )
         traps = sum(s.trap_entries for s in res.stats)
         totals[f"episodes_c{sc.connectivity}"] += 1
         totals["trap_entries"] += traps

@@ -259,12 +259,11 @@ def advance_progress(
                 progress, last=region_entered, laps=progress.laps + 1, deviated=False,
                 here=None, cornering=False,
             )  # fmt: skip
-        moved = _step_index(
-            replace(
-                progress, previous=progress.last, last=region_entered, deviated=False,
-                here=None, cornering=False,
-            )  # fmt: skip
-        )
+        reached = replace(
+            progress, previous=progress.last, last=region_entered, deviated=False,
+            here=None, cornering=False,
+        )  # fmt: skip
+        moved = _step_index(reached)
         return _skip_reached(moved)
     if not keeps_plan:
         return replace(progress, deviated=True, here=region_entered, cornering=False)

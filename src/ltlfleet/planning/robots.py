@@ -9,8 +9,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ltlfleet.automata.translate import translate
-from ltlfleet.planning.plan import Plan
 from ltlfleet.planning.drivable import compile_drivable
+from ltlfleet.planning.plan import Plan
 from ltlfleet.planning.product import Task
 from ltlfleet.planning.replan import optimal_plan
 from ltlfleet.world.scenario import Scenario

@@ -193,7 +193,9 @@ def _freeze(m: sp.csr_matrix) -> None:
         arr.setflags(write=False)
 
 
-def _grid_sides(src: IntArray, dst: IntArray, first: int, cols: int) -> dict[tuple[int, int], tuple[int, ...]]:
+def _grid_sides(
+    src: IntArray, dst: IntArray, first: int, cols: int
+) -> dict[tuple[int, int], tuple[int, ...]]:
     """The two orthogonal cells of every diagonal grid move (the cells its corner touches)."""
     out: dict[tuple[int, int], tuple[int, ...]] = {}
     for a, b in zip(src.tolist(), dst.tolist(), strict=True):

@@ -11,9 +11,11 @@ from ltlfleet.control.nominal import (
     advance_progress,
     nominal_command,
     nominal_waypoint,
+    route_guard,
+    route_regions,
     start_progress,
 )
-from ltlfleet.dynamics import UnicycleParams, step_unicycle
+from ltlfleet.dynamics import Command, UnicycleParams, step_unicycle
 from ltlfleet.geometry import Box, Point, Pose
 from ltlfleet.planning import Plan
 from ltlfleet.world.config import NominalParams
@@ -153,3 +155,41 @@ def test_one_step_back_is_tolerated_and_leads_back_to_the_route() -> None:
     assert not again.stepped_back and again.target == 2
     # two steps away from the route is a deviation
     assert advance_progress(advance_progress(p, 0), 3).deviated
+
+
+def _cell_at(p: Point) -> int | None:
+    """3x3 unit grid, cells 0..8 row by row from the lower left; None outside."""
+    if not (0.0 <= p.x_m < 3.0 and 0.0 <= p.y_m < 3.0):
+        return None
+    return int(p.y_m) * 3 + int(p.x_m)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.floats(0.0, 2.999), st.floats(0.0, 2.999), st.floats(-math.pi, math.pi),
+    st.floats(0.0, 0.35), st.floats(-0.35, 0.35),
+    st.sets(st.integers(0, 8), min_size=1, max_size=4),
+)  # fmt: skip
+def test_the_route_guard_never_moves_the_robot_into_a_region_not_allowed(
+    x: float, y: float, th: float, v: float, w: float, extra: set[int]
+) -> None:
+    pose = Pose(x, y, th)
+    here = _cell_at(pose.point)
+    assert here is not None
+    allowed = frozenset({here, *extra})
+    cmd = route_guard(pose, Command(v, w), allowed, _cell_at, dt_s=0.1, bounds=BOUNDS)
+    nxt = step_unicycle(pose, cmd, dt_s=0.1, params=BOUNDS)
+    assert _cell_at(nxt.point) in allowed
+    assert cmd.w_radps == w and cmd.v_mps in (v, 0.0)  # it only ever drops the speed
+    if _cell_at(step_unicycle(pose, Command(v, w), dt_s=0.1, params=BOUNDS).point) in allowed:
+        assert cmd == Command(v, w)  # and only when it must
+
+
+def test_cornering_a_side_cell_keeps_the_target_and_a_plan_breaking_entry_deviates() -> None:
+    p = start_progress(plan((0, 4), (4, 8)), 0)  # a diagonal 0 -> 4 of a 3x3 grid
+    corner = advance_progress(p, 1, sides=(1, 3))
+    assert corner.cornering and not corner.deviated and not corner.stepped_back
+    assert corner.target == 4 and route_regions(corner, (1, 3)) == {1, 4, 3}
+    assert advance_progress(corner, 4).last == 4  # and on into the target
+    assert advance_progress(p, 1, sides=(1, 3), keeps_plan=False).deviated
+    assert advance_progress(p, 0, keeps_plan=False).deviated  # a cut back that breaks it

@@ -24,6 +24,13 @@ from ltlfleet.cli._netopts import (
     runtime_params,
     zenoh_settings,
 )
+from ltlfleet.cli._options import (
+    add_budget_argument,
+    budget_overrides,
+    nonnegative_int,
+    positive_seconds,
+)
+from ltlfleet.cli._progress import stage
 from ltlfleet.errors import ScenarioError
 from ltlfleet.io.report import build_report, write_report
 from ltlfleet.io.scenario import load_scenario
@@ -33,7 +40,7 @@ from ltlfleet.runtime.sim_server import SimServer, TransportStats
 from ltlfleet.runtime.wire import Topics
 from ltlfleet.runtime.zenoh_bus import ZenohBus
 from ltlfleet.world.config import RuntimeParams
-from ltlfleet.world.scenario import Scenario
+from ltlfleet.world.scenario import Scenario, check_sizes
 
 __all__ = ["execute_distributed", "parse_restart", "register", "write_outputs"]
 
@@ -50,17 +57,22 @@ def register(subparsers: Any) -> None:
                    help="zenoh endpoint to listen on, e.g. tcp/0.0.0.0:7447")  # fmt: skip
     p.add_argument("--connect", action="append", default=[], metavar="ENDPOINT",
                    help="also connect to these endpoints")  # fmt: skip
-    p.add_argument("--duration", type=float, default=None, metavar="S", help="seconds to simulate")
-    p.add_argument("--seed", type=int, default=None, metavar="N", help="random seed")
+    p.add_argument("--duration", type=positive_seconds, default=None, metavar="S",
+                   help="seconds to simulate")  # fmt: skip
+    p.add_argument("--seed", type=nonnegative_int, default=None, metavar="N", help="random seed")
     p.add_argument("--strategy", default=None, metavar="NAME",
                    help="strategy name recorded in the report (the agents choose theirs)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="output directory (default: ltlfleet-runs/<scenario name>)")
-    p.add_argument("--wait-agents", type=float, default=None, metavar="S",
+    p.add_argument("--wait-agents", type=positive_seconds, default=None, metavar="S",
                    help="wait this long for every agent (default: runtime.startup_timeout_s)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_budget_argument(p)
     add_zenoh_arguments(p, default_mode="router")
     add_fault_arguments(p)
+    from ltlfleet.cli._live import add_watch_arguments  # live view, watch only (issue 16)
+
+    add_watch_arguments(p)
     p.set_defaults(func=_handler)
 
 
@@ -118,6 +130,7 @@ def execute_distributed(
     restarts: tuple[AgentRestart, ...] = (),
     console: Console | None = None,
     animate: bool = False,
+    before_tick: Any = None,
 ) -> tuple[dict[str, Any], Path]:
     """``ltlfleet run --distributed``: one agent process per robot on loopback."""
     total = sc.duration_s if duration_s is None else duration_s
@@ -133,6 +146,7 @@ def execute_distributed(
         run = run_distributed(
             sc, scenario_path, duration_s=duration_s, seed=seed, strategy=strategy,
             params=params, log_dir=out / "logs", restarts=restarts, on_tick=tick,
+            before_tick=before_tick,
         )  # fmt: skip
     finally:
         if bar is not None:
@@ -142,7 +156,9 @@ def execute_distributed(
 
 def _handler(args: argparse.Namespace) -> int:
     exit_on_sigterm()
-    sc = load_scenario(args.scenario)
+    with stage(f"loading {args.scenario} (building the workspace)", quiet=args.quiet):
+        sc = load_scenario(args.scenario, budgets=budget_overrides(args))
+    check_sizes(sc, duration_s=args.duration)
     params = runtime_params(args, sc.runtime)
     stem = sc.name or args.scenario.stem
     out = args.out if args.out is not None else Path("ltlfleet-runs") / stem
@@ -157,6 +173,10 @@ def _handler(args: argparse.Namespace) -> int:
                            params=params, topics=topics, injected_drops=injected)  # fmt: skip
         if console is not None:
             console.print(f"waiting for {len(sc.robots)} agent(s) on {', '.join(args.listen)}")
+        from ltlfleet.cli._live import finish_watch, start_watch_for
+
+        watch = start_watch_for(args, sc, server.side.model, server.side.plans, server.duration_s)
+        server.before_tick = None if watch is None else watch.session
         server.wait_for_agents(args.wait_agents)
         total = sc.duration_s if args.duration is None else args.duration
         bar, task = _progress(console, total)
@@ -178,6 +198,7 @@ def _handler(args: argparse.Namespace) -> int:
           f"{'yes' if report['totals']['all_satisfied'] else 'no'}")  # fmt: skip
     print(f"report: {out / 'report.json'}")
     print(f"figure: {png}")
+    finish_watch(watch)
     return 0
 
 
@@ -191,8 +212,9 @@ def add_distributed_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run_distributed_command(
-    args: argparse.Namespace, sc: Scenario, out: Path, console: Console | None
-) -> int:
+    args: argparse.Namespace, sc: Scenario, out: Path, console: Console | None,
+    before_tick: Any = None,
+) -> int:  # fmt: skip
     """The body of ``ltlfleet run --distributed``: run, write, print the summary."""
     from ltlfleet.cli.run import summary_table
 
@@ -201,7 +223,7 @@ def run_distributed_command(
     report, png = execute_distributed(
         sc, args.scenario, out, duration_s=args.duration, seed=args.seed,
         strategy=args.strategy, params=params, restarts=restarts, console=console,
-        animate=args.animate,
+        animate=args.animate, before_tick=before_tick,
     )  # fmt: skip
     if console is not None:
         table_console().print(summary_table(report))

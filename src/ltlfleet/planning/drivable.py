@@ -36,6 +36,7 @@ from __future__ import annotations
 import itertools
 
 from ltlfleet.automata import Buchi
+from ltlfleet.limits import DEFAULT_BUDGETS, Budgets
 from ltlfleet.planning.product import Task, compile_task
 from ltlfleet.world.transition_system import TransitionSystem
 
@@ -93,6 +94,8 @@ def drivable_system(ts: TransitionSystem, nba: Buchi) -> TransitionSystem:
     return ts.with_moves_removed(undrivable_moves(ts, nba))
 
 
-def compile_drivable(ts: TransitionSystem, nba: Buchi) -> Task:
+def compile_drivable(
+    ts: TransitionSystem, nba: Buchi, *, budgets: Budgets = DEFAULT_BUDGETS, what: str = ""
+) -> Task:
     """:func:`~ltlfleet.planning.compile_task` on :func:`drivable_system` ``(ts, nba)``."""
-    return compile_task(drivable_system(ts, nba), nba)
+    return compile_task(drivable_system(ts, nba), nba, budgets=budgets, what=what)

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from ltlfleet.automata.translate import translate
 from ltlfleet.planning.drivable import compile_drivable
 from ltlfleet.planning.plan import Plan
-from ltlfleet.planning.product import Task
+from ltlfleet.planning.product import Task, exclusive_regions
 from ltlfleet.planning.replan import optimal_plan
 from ltlfleet.world.scenario import Scenario
 
@@ -39,7 +39,11 @@ def compile_robot_tasks(scenario: Scenario) -> tuple[Task, ...]:
     out = []
     for i, robot in enumerate(scenario.robots):
         if robot.task not in by_text:
-            by_text[robot.task] = compile_drivable(ts, translate(scenario.task_formula(i)))
+            # region names are mutually exclusive atoms (one region at a time)
+            nba = translate(scenario.task_formula(i), exclusive=[exclusive_regions(ts)])
+            by_text[robot.task] = compile_drivable(
+                ts, nba, budgets=scenario.limits(), what=f"product of robot {robot.name}"
+            )
         out.append(by_text[robot.task])
     return tuple(out)
 

@@ -159,7 +159,7 @@ class Agent:
             self._route_buchi = self.buchi
             return
         keeps = keeps_plan(ctx.task, self._route_buchi, self.buchi, before.target)
-        sides = ctx.ts.side_regions(before.last, before.target)
+        sides = ctx.task.ts.side_regions(before.last, before.target)
         self.progress = advance_progress(before, region, sides=sides, keeps_plan=keeps)
         if region == before.target:  # back on the route after a deviation
             self._route_buchi = self.buchi

@@ -37,6 +37,7 @@ from ltlfleet.runtime.strategies import (
     load_strategy,
     load_wrapper,
 )
+from ltlfleet.runtime.tick_hook import TickHook
 from ltlfleet.sim.world import RobotModel, SimModel
 from ltlfleet.world import Workspace
 from ltlfleet.world.scenario import Scenario
@@ -96,7 +97,8 @@ def _compile(sc: Scenario, cache: dict[str, Task]) -> list[Task]:
     tasks = []
     for r in sc.robots:
         if r.task not in cache:
-            cache[r.task] = compile_drivable(ts, translate(parse(r.task)))
+            cache[r.task] = compile_drivable(ts, translate(parse(r.task)), budgets=sc.limits(),
+                                             what=f"product of robot {r.name}")  # fmt: skip
         tasks.append(cache[r.task])
     return tasks
 
@@ -134,7 +136,7 @@ def robot_parts(
     humans = tuple(h for h in sc.human_inputs if h.robot == spec.name)
     ctx = AgentContext(
         spec.name, i, UnicycleParams(spec.v_max_mps, spec.w_max_radps), spec.footprint_radius_m,
-        spec.sensing_radius_m, task, ws, task.ts,
+        spec.sensing_radius_m, task, ws, sc.transition_system(),
         tuple(r.centre for r in ws.regions), sc.dt_s, sc.gamma, sc.nominal, sc.mpc,
         sc.local_comm, sc.mic, humans, sc.seed if seed is None else seed,
     )  # fmt: skip
@@ -199,6 +201,7 @@ def run_scenario(
     bus: Bus | None = None,
     on_tick: Callable[[float], None] | None = None,
     prepared: Prepared | None = None,
+    before_tick: TickHook | None = None,
 ) -> RunResult:
     """Run a scenario in-process; overrides default to the scenario's values."""
     prep = prepared or prepare(sc, strategy=strategy, scenario_dir=scenario_dir, seed=seed)
@@ -220,4 +223,5 @@ def run_scenario(
         bus=bus,
         on_tick=on_tick,
         initial_events=prep.notes,
+        before_tick=before_tick,
     )

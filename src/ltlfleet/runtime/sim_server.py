@@ -45,6 +45,7 @@ from ltlfleet.runtime.bus import LivelinessBus, wait_for_sample
 from ltlfleet.runtime.metrics import MetricsAccumulator
 from ltlfleet.runtime.runner import RunResult, Trace
 from ltlfleet.runtime.setup import person_model
+from ltlfleet.runtime.tick_hook import TickHook, TickState
 from ltlfleet.runtime.wire import CommandMsg, SentCount, SimStatus, Topics, WorldView
 from ltlfleet.sim.collisions import obstacle_field, step_geometry
 from ltlfleet.sim.sensing import detections_from_distances
@@ -77,7 +78,8 @@ def world_model(sc: Scenario, *, strategy: str | None = None) -> WorldSide:
     humans = {h.robot for h in sc.human_inputs}
     for i, spec in enumerate(sc.robots):
         if spec.task not in cache:
-            cache[spec.task] = compile_drivable(ts, translate(parse(spec.task)))
+            cache[spec.task] = compile_drivable(ts, translate(parse(spec.task)),
+                                                budgets=sc.limits())  # fmt: skip
         task = cache[spec.task]
         start = Pose(spec.start.x_m, spec.start.y_m, spec.start.theta_rad)
         bounds = UnicycleParams(spec.v_max_mps, spec.w_max_radps)
@@ -201,6 +203,9 @@ class SimServer:
         self.seed = sc.seed if seed is None else seed
         self.side = world if world is not None else world_model(sc, strategy=strategy)
         self.on_tick = on_tick
+        # a watcher (the live view): called at the start of every tick, may pause the clock;
+        # it sees no agents (they run elsewhere) and cannot change the world
+        self.before_tick: TickHook | None = None
         self._injected = injected_drops
         names = self.side.model.robot_names
         self.stats = TransportStats({n: RobotTransport() for n in names})
@@ -257,9 +262,11 @@ class SimServer:
         self._status("running", 0, 0.0)
         for k in range(steps + 1):
             t = float(times[k])
+            if self.before_tick is not None:
+                self.before_tick(TickState(t, k, k == steps, model, world, (), events))
             rxy, pxy = world.robot_xy(), world.person_xy()
             geo = step_geometry(rxy, model.robot_radii, pxy, model.person_radii, obstacles)
-            events += metrics.observe(t, geo)
+            events += metrics.observe(t, geo, world)
             robots_tr[k, :, 0:2] = rxy
             robots_tr[k, :, 2] = [r.pose.theta_rad for r in world.robots]
             if p:
@@ -345,7 +352,7 @@ class SimServer:
             model=model, plans=plans, final_plans=plans, stats=stats, events=tuple(events),
             collisions=metrics.collisions, trace=Trace(times, robots_tr, human_tr, people_tr),
             duration_s=steps * model.dt_s, seed=self.seed, strategies=self.side.strategy_names,
-            final_world=world,
+            final_world=world, collision_totals=metrics.totals(),
         )  # fmt: skip
 
     def _collect(self, k: int, alive: set[str], sent_at: float) -> dict[str, CommandMsg]:

@@ -162,11 +162,12 @@ class TransitionSystem:
         return float(sum(self.move_cost(a, b) for a, b in itertools.pairwise(path)))
 
     def with_blocked(self, regions: Iterable[int]) -> TransitionSystem:
-        """A copy where ``regions`` are blocked too: their moves are removed."""
+        """A copy where ``regions`` are blocked too: their moves are removed, and so are the
+        moves whose route passes them (a diagonal past a newly blocked corner)."""
         extra = frozenset(int(r) for r in regions) - self.blocked
         if not extra:
             return self
-        return TransitionSystem(
+        masked = TransitionSystem(
             self.names,
             self.labels,
             self.centres,
@@ -176,6 +177,7 @@ class TransitionSystem:
             {m: s for m, s in self.sides.items() if extra.isdisjoint(m)},
             {m: v for m, v in self.vias.items() if extra.isdisjoint(m)},
         )
+        return masked.with_moves_removed(m for m, s in masked.sides.items() if not extra.isdisjoint(s))
 
 
 def _mask_adjacency(adj: sp.csr_matrix, blocked: Iterable[int]) -> sp.csr_matrix:

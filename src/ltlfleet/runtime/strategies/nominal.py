@@ -110,7 +110,7 @@ def nominal_drive(
     robot already heads straight at the waypoint (within ``_STRAIGHT_RAD``) -- then the
     route itself crosses that region (a non-convex polygon) and stopping would stall.
     """
-    allowed = route_regions(progress, ctx.ts.side_regions(progress.last, progress.target))
+    allowed = route_regions(progress, ctx.task.ts.side_regions(progress.last, progress.target))
     via = _via(ctx, pose, progress, allowed)
     point, passed = nominal_waypoint(progress, pose, ctx.centres, ctx.nominal, passed, via)
     cmd = nominal_command(pose, point, ctx.nominal, ctx.bounds)
@@ -131,7 +131,7 @@ def _via(
     obstacle; the first via point if none."""
     if progress.stepped_back:
         return None
-    vias = ctx.ts.via_points(progress.last, progress.target)
+    vias = ctx.task.ts.via_points(progress.last, progress.target)
     if not vias:
         return None
     here, goal = pose.point, ctx.centres[progress.target]

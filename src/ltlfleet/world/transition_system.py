@@ -177,7 +177,8 @@ class TransitionSystem:
             {m: s for m, s in self.sides.items() if extra.isdisjoint(m)},
             {m: v for m, v in self.vias.items() if extra.isdisjoint(m)},
         )
-        return masked.with_moves_removed(m for m, s in masked.sides.items() if not extra.isdisjoint(s))
+        passing = [m for m, s in masked.sides.items() if not extra.isdisjoint(s)]
+        return masked.with_moves_removed(passing)
 
 
 def _mask_adjacency(adj: sp.csr_matrix, blocked: Iterable[int]) -> sp.csr_matrix:

@@ -15,6 +15,7 @@ suffix[0], V_P, trap regions).
 ['R15']
 """
 
+from ltlfleet.planning.drivable import compile_drivable, drivable_system
 from ltlfleet.planning.explain import explain_infeasible
 from ltlfleet.planning.plan import Plan
 from ltlfleet.planning.product import (
@@ -35,8 +36,10 @@ __all__ = [
     "RobotPlan",
     "Task",
     "avoid_regions",
+    "compile_drivable",
     "compile_robot_tasks",
     "compile_task",
+    "drivable_system",
     "exclusive_regions",
     "explain_infeasible",
     "optimal_plan",

@@ -10,8 +10,9 @@ from dataclasses import dataclass
 
 from ltlfleet.automata import Buchi
 from ltlfleet.automata.translate import translate
+from ltlfleet.planning.drivable import compile_drivable
 from ltlfleet.planning.plan import Plan
-from ltlfleet.planning.product import Task, compile_task, exclusive_regions
+from ltlfleet.planning.product import Task, exclusive_regions
 from ltlfleet.planning.replan import optimal_plan
 from ltlfleet.world.scenario import Scenario
 
@@ -57,7 +58,7 @@ def compile_robot_tasks(scenario: Scenario) -> tuple[Task, ...]:
     for i, robot in enumerate(scenario.robots):
         if robot.task not in by_text:
             nba = robot_automaton(scenario, i)
-            by_text[robot.task] = compile_task(
+            by_text[robot.task] = compile_drivable(
                 ts, nba, budgets=scenario.limits(), what=f"product of robot {robot.name}"
             )
         out.append(by_text[robot.task])

@@ -34,11 +34,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ltlfleet.automata.translate import translate
-from ltlfleet.control.nominal import advance_progress, start_progress
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError, LtlfleetError
 from ltlfleet.logic import parse
-from ltlfleet.planning import compile_task, optimal_plan
+from ltlfleet.planning import compile_drivable, optimal_plan
 from ltlfleet.runtime import codec
 from ltlfleet.runtime.agent import TOPIC_PREFIX, Agent
 from ltlfleet.runtime.bus import LivelinessBus, wait_for_sample
@@ -65,8 +64,8 @@ def prepare_agent(
 ) -> RobotParts:
     """Compile and plan one robot's task and build its strategy (as ``setup.prepare`` does)."""
     i = sc.robot_index(robot)
-    task = compile_task(sc.transition_system(), translate(parse(sc.robots[i].task)),
-                        budgets=sc.limits())  # fmt: skip
+    task = compile_drivable(sc.transition_system(), translate(parse(sc.robots[i].task)),
+                            budgets=sc.limits())  # fmt: skip
     return robot_parts(sc, i, task, strategy=strategy, scenario_dir=scenario_dir, seed=seed)
 
 
@@ -84,8 +83,7 @@ class AgentSummary:
 def _sync(agent: Agent, view: WorldView) -> None:
     """Adopt the simulator's region and Büchi set (ground truth) before stepping."""
     if view.region is not None and view.region != agent.region:
-        agent.region = view.region
-        agent.progress = advance_progress(agent.progress, view.region)
+        agent.enter(view.region)
     agent.buchi = view.buchi
 
 
@@ -101,9 +99,7 @@ def _resume(agent: Agent, view: WorldView, gamma: float) -> list[Event]:
         )
     except InfeasibleTaskError as exc:
         return [Event("hold", f"rejoined in a trap: {exc}")]
-    agent.plan = plan
-    agent.progress = start_progress(plan, view.region)
-    agent.replans += 1
+    agent.set_plan(plan)
     return [Event("replan", f"resumed at t={view.time_s:g} s from region "
                             f"{agent.ctx.workspace.names[view.region]}")]  # fmt: skip
 

@@ -20,10 +20,9 @@ from dataclasses import replace
 from typing import Any
 
 from ltlfleet.automata.translate import translate
-from ltlfleet.control.nominal import start_progress
 from ltlfleet.geometry import Pose
 from ltlfleet.logic import parse
-from ltlfleet.planning import Plan, Task, compile_task, optimal_plan
+from ltlfleet.planning import Plan, Task, compile_drivable, optimal_plan
 from ltlfleet.planning.product import with_obstacles
 from ltlfleet.runtime.agent import Agent
 from ltlfleet.runtime.strategies.mixed_initiative import MicMemory, MixedInitiative
@@ -34,8 +33,9 @@ __all__ = ["change_task", "compile_ltl", "install_plan", "set_blocked", "synced_
 
 
 def compile_ltl(ts: TransitionSystem, ltl: str) -> Task:
-    """Parse, translate and compile ``ltl`` on ``ts``; LtlSyntaxError (with its column)."""
-    return compile_task(ts, translate(parse(ltl)))
+    """Parse, translate and compile ``ltl`` on ``ts`` (its drivable moves, as every task is);
+    LtlSyntaxError (with its column)."""
+    return compile_drivable(ts, translate(parse(ltl)))
 
 
 def _fresh_memory(agent: Agent) -> Any:
@@ -54,12 +54,8 @@ def install_plan(agent: Agent, task: Task, buchi: frozenset[int], plan: Plan, **
     """
     agent.ctx = replace(agent.ctx, task=task, **ctx)
     agent.buchi = buchi
-    agent.laps_done += agent.progress.laps
-    agent.plan = plan
-    here = agent.region if agent.region is not None else plan.start
-    agent.progress = start_progress(plan, here)
+    agent.set_plan(plan)  # laps, progress, the route's Büchi set, the replan count
     agent.memory = _fresh_memory(agent)
-    agent.replans += 1
 
 
 def _region(agent: Agent, pose: Pose | None) -> int:

@@ -26,7 +26,7 @@ from ltlfleet.errors import ScenarioError
 from ltlfleet.geometry import Box, Point, Pose, Shape
 from ltlfleet.humans.walkers import GoalSeeking, PersonModel, RandomWalk, ScriptedWalk, WalkerSpec
 from ltlfleet.logic import parse
-from ltlfleet.planning import Plan, Task, compile_task, optimal_plan
+from ltlfleet.planning import Plan, Task, compile_drivable, optimal_plan
 from ltlfleet.runtime.agent import TimedEvent
 from ltlfleet.runtime.bus import Bus
 from ltlfleet.runtime.runner import RunResult, run
@@ -98,8 +98,8 @@ def _compile(sc: Scenario, cache: dict[str, Task]) -> list[Task]:
     tasks = []
     for r in sc.robots:
         if r.task not in cache:
-            cache[r.task] = compile_task(ts, translate(parse(r.task)), budgets=sc.limits(),
-                                         what=f"product of robot {r.name}")  # fmt: skip
+            cache[r.task] = compile_drivable(ts, translate(parse(r.task)), budgets=sc.limits(),
+                                             what=f"product of robot {r.name}")  # fmt: skip
         tasks.append(cache[r.task])
     return tasks
 

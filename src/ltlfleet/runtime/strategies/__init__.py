@@ -126,6 +126,8 @@ EventKind = Literal[
     "task_rejected",
     "input_stale",
     "shield",
+    "recovery",
+    "task_lost",
 ]
 
 

@@ -47,23 +47,30 @@ def _run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str]
     return status, err
 
 
-@pytest.mark.parametrize("command", ["plan", "run", "sim", "agent", "translate"])
+def _file_argv(command: str, target: Path) -> list[str]:
+    if command == "translate":
+        return ["translate", "-F", str(target)]
+    if command == "eval":
+        return ["eval", "--replay", str(target), "--quiet"]
+    return [command, str(target), *NET.get(command, [])]
+
+
+@pytest.mark.parametrize("command", ["plan", "run", "sim", "agent", "translate", "eval"])
 def test_a_missing_file_or_a_directory_is_bad_input(
     command: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     for target in (tmp_path / "nope.yaml", tmp_path):
-        argv = ["translate", "-F", str(target)] if command == "translate" else [
-            command, str(target), *NET.get(command, [])]  # fmt: skip
+        argv = _file_argv(command, target)
         status, err = _run(argv, capsys)
         assert status == errors.EXIT_BAD_INPUT, (argv, err)
         assert len(err.strip().splitlines()) == 1 and str(target) in err
 
 
-@pytest.mark.parametrize("command", ["plan", "run", "sim", "agent"])
+@pytest.mark.parametrize("command", ["plan", "run", "sim", "agent", "eval"])
 def test_budgets_and_bad_options_give_the_same_status_everywhere(
     command: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    base = [command, str(PATROL), *NET.get(command, [])]
+    base = _file_argv(command, PATROL)
     status, err = _run([*base, "--budget", "grid_cells=10"], capsys)
     assert status == errors.EXIT_BUDGET and "--budget grid_cells=N" in err
     status, err = _run([*base, "--budget", "nonsense=3"], capsys)

@@ -20,6 +20,7 @@ __all__ = [
     "finite_float",
     "nonnegative_int",
     "nonnegative_seconds",
+    "positive_int",
     "positive_seconds",
     "unit_fraction",
 ]
@@ -74,6 +75,17 @@ def nonnegative_int(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
     if not 0 <= n < 2**63:
         raise argparse.ArgumentTypeError(f"expected an integer in [0, 2**63), got {text}")
+    return n
+
+
+def positive_int(text: str) -> int:
+    """A count: an integer in [1, 2**31)."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if not 1 <= n < 2**31:
+        raise argparse.ArgumentTypeError(f"expected an integer in [1, 2**31), got {text}")
     return n
 
 

@@ -23,6 +23,13 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from ltlfleet.cli._console import table_console
+from ltlfleet.cli._options import (
+    add_budget_argument,
+    budget_overrides,
+    nonnegative_int,
+    positive_int,
+    positive_seconds,
+)
 from ltlfleet.errors import ScenarioError
 from ltlfleet.eval import COLUMNS, FAMILIES, EpisodeSpec, parse_strategy, run_local, summarise
 
@@ -54,22 +61,23 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument(
         "--episodes",
-        type=int,
+        type=positive_int,
         default=3,
         metavar="N",
         help="scenarios per family (each run under every strategy; default 3)",
     )
-    p.add_argument("--seed", type=int, default=0, metavar="N", help="base seed (default 0)")
+    p.add_argument("--seed", type=nonnegative_int, default=0, metavar="N",
+                   help="base seed (default 0)")  # fmt: skip
     p.add_argument(
         "--duration",
-        type=float,
+        type=positive_seconds,
         default=180.0,
         metavar="S",
         help="simulated seconds per episode (default 180)",
     )
     p.add_argument(
         "--workers",
-        type=int,
+        type=positive_int,
         default=os.cpu_count() or 1,
         metavar="N",
         help="worker processes (default: the number of CPUs)",
@@ -89,6 +97,7 @@ def register(subparsers: Any) -> None:
         help="rerun one kept scenario file and print its record",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar or table")
+    add_budget_argument(p)
     p.set_defaults(func=_handler)  # fmt: skip
 
 
@@ -168,12 +177,12 @@ def _run_batch(args: argparse.Namespace, specs: list[EpisodeSpec]) -> list[dict[
     return records
 
 
-def replay(path: Path) -> dict[str, Any]:
+def replay(path: Path, budgets: dict[str, int] | None = None) -> dict[str, Any]:
     """The record of the kept scenario file ``path`` (or of any scenario file)."""
     from ltlfleet.eval.episode import HEADER, run_episode
     from ltlfleet.io.scenario import load_scenario
 
-    sc = load_scenario(path)
+    sc = load_scenario(path, budgets=budgets)
     first = path.read_text(encoding="utf-8").split("\n", 1)[0]
     if first.startswith(HEADER):
         head = json.loads(first[len(HEADER) :])
@@ -186,7 +195,7 @@ def replay(path: Path) -> dict[str, Any]:
 
 def _handler(args: argparse.Namespace) -> int:
     if args.replay is not None:
-        record = replay(args.replay)
+        record = replay(args.replay, budget_overrides(args))
         print(_line(record))
         if not args.quiet:
             table_console().print(summary_table(summarise([record]), f"replay of {args.replay}"))

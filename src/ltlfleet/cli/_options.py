@@ -67,26 +67,24 @@ def unit_fraction(text: str) -> float:
     return x
 
 
-def nonnegative_int(text: str) -> int:
-    """A seed or an index: an integer in [0, 2**63)."""
+def _integer(text: str, lo: int, hi: int, span: str) -> int:
     try:
         n = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if not 0 <= n < 2**63:
-        raise argparse.ArgumentTypeError(f"expected an integer in [0, 2**63), got {text}")
+    if not lo <= n < hi:
+        raise argparse.ArgumentTypeError(f"expected an integer in {span}, got {text}")
     return n
+
+
+def nonnegative_int(text: str) -> int:
+    """A seed or an index: an integer in [0, 2**63)."""
+    return _integer(text, 0, 2**63, "[0, 2**63)")
 
 
 def positive_int(text: str) -> int:
     """A count: an integer in [1, 2**31)."""
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if not 1 <= n < 2**31:
-        raise argparse.ArgumentTypeError(f"expected an integer in [1, 2**31), got {text}")
-    return n
+    return _integer(text, 1, 2**31, "[1, 2**31)")
 
 
 def _budget(text: str) -> tuple[str, int]:

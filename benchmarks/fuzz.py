@@ -35,21 +35,20 @@ from ltlfleet.errors import LtlfleetError
 def campaign(cases: int, hoa: int, seed: int) -> dict[str, Any]:
     outcomes: Counter[tuple[str, str]] = Counter()
     failures: list[dict[str, Any]] = []
-    worst_rss, worst_wall, slowest = 0.0, 0.0, ""
+    worst_rss, worst_wall, worst_cpu, slowest = 0.0, 0.0, 0.0, ""
     for k in range(cases):
         case = any_case(RandomChooser(random.Random(f"{seed}-{k}")))
         t0 = time.perf_counter()
         o = run_forked(case)
         wall = time.perf_counter() - t0
-        worst_rss = max(worst_rss, o.peak_rss_mib)
+        worst_rss, worst_cpu = max(worst_rss, o.peak_rss_mib), max(worst_cpu, o.cpu_s)
         if wall > worst_wall:
             worst_wall, slowest = wall, f"{case.kind} {' '.join(case.argv)[:120]}"
         status = f"signal {o.signal}" if o.signal is not None else str(o.status)
         outcomes[(case.kind, status)] += 1
-        if o.problems() or wall > 30:
+        if o.problems():
             failures.append({"case": k, "kind": case.kind, "argv": list(case.argv),
-                             "problems": o.problems() + (["over 30 s"] if wall > 30 else []),
-                             "stderr": o.stderr[-500:]})  # fmt: skip
+                             "problems": o.problems(), "stderr": o.stderr[-500:]})  # fmt: skip
     hoa_outcomes: Counter[str] = Counter()
     base = hoa_text()
     for k in range(hoa):
@@ -65,7 +64,8 @@ def campaign(cases: int, hoa: int, seed: int) -> dict[str, Any]:
     return {"cases": cases, "hoa_cases": hoa, "seed": seed,
             "outcomes": {f"{kind} -> {st}": n for (kind, st), n in sorted(outcomes.items())},
             "hoa_outcomes": dict(hoa_outcomes), "worst_peak_rss_mib": worst_rss,
-            "worst_wall_s": worst_wall, "slowest": slowest, "failures": failures}  # fmt: skip
+            "worst_wall_s": worst_wall, "worst_cpu_s": worst_cpu, "slowest": slowest,
+            "failures": failures}  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -84,7 +84,8 @@ def main(argv: list[str] | None = None) -> int:
     for key, n in out["outcomes"].items():
         print(f"| {key} | {n} |")
     print(f"HOA: {out['hoa_outcomes']}")
-    print(f"worst peak RSS {out['worst_peak_rss_mib']:.0f} MiB, "
+    print(f"worst peak RSS {out['worst_peak_rss_mib']:.0f} MiB, worst CPU "
+          f"{out['worst_cpu_s']:.1f} s, "
           f"worst wall {out['worst_wall_s']:.1f} s ({out['slowest']})")
     print(f"cases breaking the contract: {len(out['failures'])}")
     for f in out["failures"][:20]:

@@ -25,7 +25,8 @@ from ltlfleet import errors
 
 DOCUMENTED = frozenset(v for k, v in vars(errors).items() if k.startswith("EXIT_"))
 MEMORY_BUDGET_MIB = 2048  # peak RSS of one case
-TIME_LIMIT_S = 60  # CPU seconds of one forked case (wall time is unreliable on a loaded host)
+CPU_BUDGET_S = 30  # CPU seconds of one case (wall time is unreliable on a loaded host)
+TIME_LIMIT_S = 60  # the child is killed past this much CPU
 
 
 @dataclass(frozen=True)
@@ -35,6 +36,7 @@ class Outcome:
     stderr: str
     peak_rss_mib: float = 0.0
     signal: int | None = None
+    cpu_s: float = 0.0
 
     def problems(self) -> list[str]:
         """Why this outcome breaks the contract (empty: it is fine)."""
@@ -51,10 +53,12 @@ class Outcome:
                 out.append("failed without a message")
             elif not lines[0].startswith("ltlfleet"):
                 out.append(f"first stderr line does not name the command: {lines[0][:80]!r}")
-            if len(lines) > 60:
+            if len(lines) > 30:
                 out.append(f"{len(lines)} lines on stderr")
         if self.peak_rss_mib > MEMORY_BUDGET_MIB:
             out.append(f"peak RSS {self.peak_rss_mib:.0f} MiB")
+        if self.cpu_s > CPU_BUDGET_S:
+            out.append(f"{self.cpu_s:.0f} s of CPU")
         return out
 
 
@@ -145,7 +149,7 @@ def run_forked(case: Case) -> Outcome:
             _child(argv, out_path, err_path, limit)
         _, wstatus, usage = os.wait4(pid, 0)
         err = Path(err_path).read_text(encoding="utf-8", errors="replace")
-    rss = usage.ru_maxrss / 1024
+    rss, cpu = usage.ru_maxrss / 1024, usage.ru_utime + usage.ru_stime
     if os.WIFSIGNALED(wstatus):
-        return Outcome(case, None, err, rss, os.WTERMSIG(wstatus))
-    return Outcome(case, os.WEXITSTATUS(wstatus), err, rss)
+        return Outcome(case, None, err, rss, os.WTERMSIG(wstatus), cpu)
+    return Outcome(case, os.WEXITSTATUS(wstatus), err, rss, cpu_s=cpu)

@@ -342,8 +342,13 @@ def _people_problems(sc: Scenario, ws: Workspace) -> list[tuple[str, str]]:
     return problems
 
 
+MAX_PROBLEMS = 20  # lines of one error message; the rest are counted
+
+
 def _raise(problems: list[tuple[str, str]], source: str) -> None:
-    lines = [f"{source}: {path}: {reason}" for path, reason in problems]
+    lines = [f"{source}: {path}: {reason}" for path, reason in problems[:MAX_PROBLEMS]]
+    if len(problems) > MAX_PROBLEMS:
+        lines.append(f"{source}: ... and {len(problems) - MAX_PROBLEMS} more problems")
     raise ScenarioError("\n".join(lines))
 
 

@@ -42,7 +42,7 @@ class MpcParams(_Frozen):
     """The communication-free MPC of eq. (3); docs/mpc.md explains every term."""
 
     horizon_s: float = Field(3.0, gt=0, description="T")
-    steps: int = Field(15, ge=2, description="N; the step is horizon_s / steps")
+    steps: int = Field(15, ge=2, le=100, description="N; the step is horizon_s / steps")
     q_position: float = Field(1.0, ge=0, description="Q on the position error, 1/(m^2 s)")
     r_v: float = Field(0.1, ge=0, description="R on v")
     r_w: float = Field(0.05, ge=0, description="R on w")
@@ -76,11 +76,11 @@ class MpcParams(_Frozen):
     )
     solver: Literal["fatrop", "ipopt"] = "fatrop"
     fallback_ipopt: bool = Field(True, description="retry with IPOPT when fatrop fails")
-    max_iter: int = Field(100, ge=1, description="iteration cap per solve")
+    max_iter: int = Field(100, ge=1, le=10_000, description="iteration cap per solve")
     mu_init: float = Field(
         0.1, gt=0, description="fatrop's initial barrier parameter"
     )
-    max_planes: int = Field(4, ge=3, description="half-plane slots per polygon")
+    max_planes: int = Field(4, ge=3, le=64, description="half-plane slots per polygon")
     restarts: bool = Field(True, description="re-solve from stop/back-off/swerve guesses "
                            "when the prediction overlaps an obstacle or trap")
     jit: bool = Field(False, description="compile the NLP callbacks with a C compiler")
@@ -102,10 +102,10 @@ class LocalCommParams(_Frozen):
     )
     allow_reverse: bool = Field(default=True, description="steering may use v < 0 (|v| <= v_max)")
     edge_resolution_m: float = Field(
-        default=0.02, gt=0, description="arc sub-step for locating region crossings on an edge"
+        default=0.02, ge=1e-3, description="arc sub-step for locating region crossings on an edge"
     )
     trajectory_step_m: float = Field(
-        default=0.05, gt=0, description="spacing of the broadcast local-trajectory points"
+        default=0.05, ge=1e-3, description="spacing of the broadcast local-trajectory points"
     )
     hold_retry_s: float = Field(default=0.5, gt=0, description="after a failed tree, hold, retry")
     stop_distance_m: float = Field(

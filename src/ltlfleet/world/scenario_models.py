@@ -93,9 +93,9 @@ class RobotSpec(_Frozen):
     name: Atom
     start: PoseSpec
     task: str = Field(min_length=1, description="LTL formula over region names and labels")
-    v_max_mps: float = Field(0.35, gt=0)
-    w_max_radps: float = Field(0.35, gt=0)
-    footprint_radius_m: float = Field(0.15, gt=0)
+    v_max_mps: float = Field(0.35, gt=0, le=50)
+    w_max_radps: float = Field(0.35, gt=0, le=100)
+    footprint_radius_m: float = Field(0.15, gt=0, le=100)
     sensing_radius_m: float = Field(0.8, gt=0)
     color: str | None = None
 
@@ -105,7 +105,7 @@ class ScriptedMotion(_Frozen):
 
     kind: Literal["scripted"]
     waypoints: list[XY] = Field(min_length=1)
-    speed_mps: float = Field(gt=0)
+    speed_mps: float = Field(gt=0, le=50)
     loop: bool = False
     start_s: float = Field(0.0, ge=0)
 
@@ -115,8 +115,8 @@ class RandomWalkMotion(_Frozen):
 
     kind: Literal["random-walk"]
     start: XY
-    speed_mps: float = Field(gt=0)
-    turn_rate_radps: float = Field(0.5, ge=0, description="std of the heading change rate")
+    speed_mps: float = Field(gt=0, le=50)
+    turn_rate_radps: float = Field(0.5, ge=0, le=100, description="std of the heading change rate")
     seed: int | None = Field(None, ge=0, description="default: derived from the scenario seed")
     area: tuple[float, float, float, float] | None = None
 
@@ -127,7 +127,7 @@ class GoalSeekingMotion(_Frozen):
     kind: Literal["goal-seeking"]
     start: XY
     goals: list[XY] = Field(min_length=1)
-    speed_mps: float = Field(gt=0)
+    speed_mps: float = Field(gt=0, le=50)
     loop: bool = True
     start_s: float = Field(0.0, ge=0)
 
@@ -141,5 +141,5 @@ class PersonSpec(_Frozen):
     """A person: a moving obstacle with a round footprint."""
 
     name: Atom
-    radius_m: float = Field(0.25, gt=0)
+    radius_m: float = Field(0.25, gt=0, le=100)
     motion: Motion

@@ -29,16 +29,21 @@ MAX_INT = 2**53  # integers beyond this do not survive a round trip through a fl
 
 
 def _out_of_range(value: Any, where: str = "") -> str | None:
-    """Why ``value`` (or a number nested in it) is out of range, or None."""
+    """Why ``value`` (or a number nested in it) is out of range, or None.
+
+    For a nested number the reason starts with its indices, ``[0][1] 1e+300 is ...``;
+    the scenario's error formatter moves them into the key path.
+    """
+    lead = f"{where} " if where else ""
     if isinstance(value, bool):
         return None
     if isinstance(value, float) and abs(value) > MAX_MAGNITUDE:
-        return f"{value:g}{where} is out of range (numbers lie within +-{MAX_MAGNITUDE:g})"
+        return f"{lead}{value:g} is out of range (numbers lie within +-{MAX_MAGNITUDE:g})"
     if isinstance(value, int) and abs(value) > MAX_INT:
-        return f"{value}{where} is out of range (integers lie within +-2**53)"
+        return f"{lead}{value} is out of range (integers lie within +-2**53)"
     if isinstance(value, tuple | list):
         for i, item in enumerate(value):
-            why = _out_of_range(item, f"{where}[{i}]" if where else f" at [{i}]")
+            why = _out_of_range(item, f"{where}[{i}]")
             if why:
                 return why
     return None

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
@@ -200,6 +201,9 @@ _UNION_MEMBERS = frozenset(
 _OBSTACLE_MEMBERS = frozenset({"str", "ShapeSpec"})
 
 
+_NESTED = re.compile(r"^((?:\[\d+\])+) (.*)$", re.S)
+
+
 def _pydantic_problems(exc: ValidationError) -> list[tuple[str, str]]:
     problems: list[tuple[str, str]] = []
     seen: set[tuple[str, str]] = set()
@@ -213,6 +217,9 @@ def _pydantic_problems(exc: ValidationError) -> list[tuple[str, str]]:
         elif err["type"] == "string_pattern_mismatch":
             msg = f"{err['input']!r} is not a name (letters, digits, _; not starting with a digit)"
         msg = msg.removeprefix("Value error, ")
+        nested = _NESTED.match(msg)  # "[0][1] 1e+300 is out of range": indices to the path
+        if nested:
+            path, msg = path + nested[1], nested[2]
         if (path, msg) not in seen:
             seen.add((path, msg))
             problems.append((path, msg))

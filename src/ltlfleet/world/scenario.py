@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import difflib
 import math
-import re
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
@@ -34,6 +33,7 @@ from ltlfleet.world.config import (
 from ltlfleet.world.grid import grid_workspace
 from ltlfleet.world.polygons import polygon_workspace
 from ltlfleet.world.regions import Region, Workspace
+from ltlfleet.world.scenario_errors import pydantic_problems, raise_problems
 from ltlfleet.world.scenario_limits import check_sizes
 from ltlfleet.world.scenario_models import (
     GoalSeekingMotion,
@@ -176,63 +176,6 @@ def build_workspace(spec: WorkspaceSpec | Scenario) -> Workspace:
 # ---------------------------------------------------------------- validation
 
 
-def _path(loc: Sequence[int | str]) -> str:
-    """``('robots', 1, 'task')`` -> ``robots[1].task``, without pydantic's own markers."""
-    out = ""
-    prev: int | str | None = None
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        elif (
-            "[" in part
-            or (prev, part) in _UNION_MEMBERS
-            or (isinstance(prev, int) and part in _OBSTACLE_MEMBERS)
-        ):
-            pass  # pydantic names the union member it tried; the user did not write it
-        else:
-            out += ("." if out else "") + part
-        prev = part
-    return out or "<top>"
-
-
-_UNION_MEMBERS = frozenset(
-    {("motion", "scripted"), ("motion", "random-walk"), ("motion", "goal-seeking")}
-)
-_OBSTACLE_MEMBERS = frozenset({"str", "ShapeSpec"})
-
-
-_NESTED = re.compile(r"^((?:\[\d+\])+) (.*)$", re.S)
-
-
-def _pydantic_problems(exc: ValidationError) -> list[tuple[str, str]]:
-    problems: list[tuple[str, str]] = []
-    seen: set[tuple[str, str]] = set()
-    for err in exc.errors(include_url=False):
-        path = _path(err["loc"])
-        msg = str(err["msg"])
-        if err["type"] == "extra_forbidden":
-            msg = "unknown key"
-        elif err["type"] == "missing":
-            msg = "required key is missing"
-        elif err["type"] == "string_pattern_mismatch":
-            msg = f"{err['input']!r} is not a name (letters, digits, _; not starting with a digit)"
-        msg = msg.removeprefix("Value error, ")
-        nested = _NESTED.match(msg)  # "[0][1] 1e+300 is out of range": indices to the path
-        if nested:
-            path, msg = path + nested[1], nested[2]
-        if (path, msg) not in seen:
-            seen.add((path, msg))
-            problems.append((path, msg))
-    # A union of str | shape fails once per member; drop the "not a string" echo when the
-    # shape member says something more specific about the same key.
-    paths = [p for p, _ in problems]
-    return [
-        (p, m)
-        for p, m in problems
-        if not (m == "Input should be a valid string" and paths.count(p) > 1)
-    ]
-
-
 def _hint(name: str, known: Sequence[str]) -> str:
     close = difflib.get_close_matches(name, known, n=1)
     return f" (did you mean {close[0]!r}?)" if close else ""
@@ -349,16 +292,6 @@ def _people_problems(sc: Scenario, ws: Workspace) -> list[tuple[str, str]]:
     return problems
 
 
-MAX_PROBLEMS = 20  # lines of one error message; the rest are counted
-
-
-def _raise(problems: list[tuple[str, str]], source: str) -> None:
-    lines = [f"{source}: {path}: {reason}" for path, reason in problems[:MAX_PROBLEMS]]
-    if len(problems) > MAX_PROBLEMS:
-        lines.append(f"{source}: ... and {len(problems) - MAX_PROBLEMS} more problems")
-    raise ScenarioError("\n".join(lines))
-
-
 def scenario_from_dict(
     data: Mapping[str, Any],
     *,
@@ -376,8 +309,8 @@ def scenario_from_dict(
     try:
         sc = Scenario.model_validate(dict(data))
     except ValidationError as exc:
-        _raise(_pydantic_problems(exc), source)
-        raise  # unreachable: _raise always raises
+        raise_problems(pydantic_problems(exc), source)
+        raise  # unreachable: raise_problems always raises
     if budgets:
         sc = sc.model_copy(update={"budgets": {**sc.budgets, **budgets}})
     try:
@@ -386,7 +319,7 @@ def scenario_from_dict(
         raise BudgetExceededError(f"{source}: {exc}") from None
     problems = _semantic_problems(sc)
     if problems:
-        _raise(problems, source)
+        raise_problems(problems, source)
     return sc
 
 

@@ -84,7 +84,6 @@ def _random_word(
     return prefix, loop
 
 
-@pytest.mark.skipif(not BENCH.exists(), reason=f"benchmark formulas not found at {BENCH}")
 def test_every_bench_formula_on_random_lassos() -> None:
     texts = _bench_formulas()
     assert len(texts) > 200

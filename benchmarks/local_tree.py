@@ -34,8 +34,8 @@ from typing import Any
 import numpy as np
 
 from ltlfleet.automata.translate import translate
-from ltlfleet.control.sampling_tree import TreeContext, grow_local_tree
-from ltlfleet.control.tree_checks import MovingDisc
+from ltlfleet.control.tree.checks import MovingDisc
+from ltlfleet.control.tree.sampling import TreeContext, grow_local_tree
 from ltlfleet.dynamics import UnicycleParams
 from ltlfleet.geometry import Pose
 from ltlfleet.logic import parse

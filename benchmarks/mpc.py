@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
-import ltlfleet.control.casadi_ocp as casadi_ocp
-import ltlfleet.control.mpc as mpc
+import ltlfleet.control.mpc.casadi_ocp as casadi_ocp
+import ltlfleet.control.mpc.controller as mpc
 from ltlfleet.io.scenario import load_scenario
 from ltlfleet.runtime.setup import run_scenario
 

@@ -58,10 +58,10 @@ _EXPORTS: dict[str, str] = {
     "run_scenario": "ltlfleet.runtime.setup",
     "build_report": "ltlfleet.io.report",
     "run_distributed": "ltlfleet.runtime.distributed",
-    "Bus": "ltlfleet.runtime.bus",
-    "InProcessBus": "ltlfleet.runtime.bus",
-    "ZenohBus": "ltlfleet.runtime.zenoh_bus",
-    "ZenohSettings": "ltlfleet.runtime.zenoh_bus",
+    "Bus": "ltlfleet.transport.bus",
+    "InProcessBus": "ltlfleet.transport.bus",
+    "ZenohBus": "ltlfleet.transport.zenoh_bus",
+    "ZenohSettings": "ltlfleet.transport.zenoh_bus",
 }
 
 __all__ = ["__version__", *sorted(_EXPORTS)]

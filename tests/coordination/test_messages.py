@@ -7,7 +7,7 @@ import math
 import pytest
 
 from ltlfleet.coordination import LocalTrajectory
-from ltlfleet.runtime import codec
+from ltlfleet.transport import codec
 
 
 def _msg(**kw: object) -> LocalTrajectory:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ltlfleet.control.steering import end_pose
+from ltlfleet.control.tree.steering import end_pose
 from ltlfleet.coordination.motion import entry_point, safety_stop, wall_stop
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import MovingDisc, Point, Pose, distance_point_shape

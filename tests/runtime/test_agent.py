@@ -10,7 +10,6 @@ from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Point, Pose
 from ltlfleet.planning import optimal_plan
 from ltlfleet.runtime.agent import Agent
-from ltlfleet.runtime.bus import InProcessBus
 from ltlfleet.runtime.setup import prepare
 from ltlfleet.runtime.strategies import (
     AgentContext,
@@ -21,6 +20,7 @@ from ltlfleet.runtime.strategies import (
     load_wrapper,
 )
 from ltlfleet.sim.sensing import Detections, SensedDisc
+from ltlfleet.transport.bus import InProcessBus
 from ltlfleet.world.scenario import scenario_from_dict
 
 

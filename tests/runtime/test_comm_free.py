@@ -145,8 +145,8 @@ def test_exact_head_on_meeting_passes_and_both_robots_keep_patrolling() -> None:
 
 
 def test_passing_point_is_right_of_the_disc_and_admissible() -> None:
-    from ltlfleet.control.mpc import MovingDisc
-    from ltlfleet.control.mpc_passing import PassingRule, in_the_way, passing_point
+    from ltlfleet.control.mpc.controller import MovingDisc
+    from ltlfleet.control.mpc.passing import PassingRule, in_the_way, passing_point
     from ltlfleet.geometry import Box, Point, Pose
 
     rule = PassingRule(0.2, clearance_m=0.05, gap_m=0.3)  # passing distance 0.75 m

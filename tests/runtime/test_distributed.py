@@ -22,22 +22,22 @@ from ltlfleet.errors import FormatError, ScenarioError
 from ltlfleet.geometry import Pose
 from ltlfleet.io.report import build_report
 from ltlfleet.io.scenario import load_scenario, parse_scenario_text
-from ltlfleet.runtime import codec
 from ltlfleet.runtime.agent_process import AgentSummary, run_agent
-from ltlfleet.runtime.bus import InProcessBus
 from ltlfleet.runtime.distributed import AgentRestart, faulty, run_distributed
 from ltlfleet.runtime.procs import ProcessGroup, ltlfleet_argv
 from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.setup import run_scenario
 from ltlfleet.runtime.sim_server import SimServer
-from ltlfleet.runtime.wire import (
+from ltlfleet.transport import codec
+from ltlfleet.transport.bus import InProcessBus
+from ltlfleet.transport.wire import (
     BroadcastHeader,
     Topics,
     WorldView,
     unwrap_broadcast,
     wrap_broadcast,
 )
-from ltlfleet.runtime.zenoh_bus import free_tcp_port
+from ltlfleet.transport.zenoh_bus import free_tcp_port
 from ltlfleet.world.config import RuntimeParams
 from ltlfleet.world.scenario import Scenario
 

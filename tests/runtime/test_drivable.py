@@ -19,10 +19,10 @@ from ltlfleet.geometry import Pose
 from ltlfleet.io.scenario import load_scenario
 from ltlfleet.planning import optimal_plan
 from ltlfleet.runtime.agent import Agent
-from ltlfleet.runtime.bus import InProcessBus
 from ltlfleet.runtime.setup import prepare, run_scenario
 from ltlfleet.runtime.strategies import AgentContext, Decision, Observation, load_strategy
 from ltlfleet.sim.sensing import Detections
+from ltlfleet.transport.bus import InProcessBus
 from ltlfleet.world.scenario import Scenario, scenario_from_dict
 from support.drivable_grids import random_grid_scenario
 

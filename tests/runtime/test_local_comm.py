@@ -17,14 +17,14 @@ import numpy as np
 import pytest
 
 import ltlfleet.runtime.strategies.local_comm as lc
-from ltlfleet.control.sampling_tree import LocalTreeResult, TreeContext, retrack
+from ltlfleet.control.tree.sampling import LocalTreeResult, TreeContext, retrack
 from ltlfleet.coordination import LocalTrajectory
 from ltlfleet.geometry import Pose
 from ltlfleet.io.scenario import load_scenario, parse_scenario_text
-from ltlfleet.runtime import codec
-from ltlfleet.runtime.bus import InProcessBus
 from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.setup import run_scenario
+from ltlfleet.transport import codec
+from ltlfleet.transport.bus import InProcessBus
 from ltlfleet.world.scenario import Scenario, scenario_from_dict
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -22,7 +22,7 @@ from support.live import live_scenario
 def _agent(i: int = 0) -> tuple[Agent, object]:
     sc = live_scenario()
     prep = prepare(sc)
-    from ltlfleet.runtime.bus import InProcessBus
+    from ltlfleet.transport.bus import InProcessBus
 
     rm = prep.model.robots[i]
     agent = Agent(prep.contexts[i], prep.strategies[i], InProcessBus(), prep.plans[i], rm.start)
@@ -54,7 +54,7 @@ def test_blocked_cells_are_avoided_by_every_plan_on_seeded_random_blocks() -> No
     rng = np.random.default_rng(16)
     for _ in range(20):
         agent0, prep = _agent(0)
-        from ltlfleet.runtime.bus import InProcessBus
+        from ltlfleet.transport.bus import InProcessBus
 
         agent1 = Agent(prep.contexts[1], prep.strategies[1], InProcessBus(), prep.plans[1],
                        prep.model.robots[1].start)  # fmt: skip

@@ -1,7 +1,7 @@
 """Zenoh and fault options shared by ``ltlfleet sim`` and ``ltlfleet agent``.
 
 Every option maps onto one Zenoh configuration key (see docs/distributed.md and
-:class:`~ltlfleet.runtime.zenoh_bus.ZenohSettings`); multicast scouting stays off
+:class:`~ltlfleet.transport.zenoh_bus.ZenohSettings`); multicast scouting stays off
 unless ``--multicast-scouting`` is given.
 """
 
@@ -22,7 +22,7 @@ from ltlfleet.cli._options import (
 )
 from ltlfleet.errors import ScenarioError
 from ltlfleet.runtime.distributed import LOCKSTEP_ZENOH_CONFIG
-from ltlfleet.runtime.zenoh_bus import ZenohSettings
+from ltlfleet.transport.zenoh_bus import ZenohSettings
 from ltlfleet.world.config import RuntimeParams
 
 __all__ = ["add_fault_arguments", "add_zenoh_arguments", "runtime_params", "zenoh_settings"]

@@ -30,8 +30,8 @@ from ltlfleet.errors import EXIT_RUN_INCOMPLETE
 from ltlfleet.io.scenario import load_scenario
 from ltlfleet.runtime.agent_process import prepare_agent, run_agent
 from ltlfleet.runtime.distributed import faulty
-from ltlfleet.runtime.wire import Topics
-from ltlfleet.runtime.zenoh_bus import ZenohBus
+from ltlfleet.transport.wire import Topics
+from ltlfleet.transport.zenoh_bus import ZenohBus
 
 __all__ = ["register"]
 

@@ -37,8 +37,8 @@ from ltlfleet.io.scenario import load_scenario
 from ltlfleet.runtime.distributed import AgentRestart, faulty, run_distributed
 from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.sim_server import SimServer, TransportStats
-from ltlfleet.runtime.wire import Topics
-from ltlfleet.runtime.zenoh_bus import ZenohBus
+from ltlfleet.transport.wire import Topics
+from ltlfleet.transport.zenoh_bus import ZenohBus
 from ltlfleet.world.config import RuntimeParams
 from ltlfleet.world.scenario import Scenario, check_sizes
 

@@ -7,7 +7,7 @@ path passes through (in order, by name, exactly: a cell walk between the points)
 the data the priority rule reads (:mod:`ltlfleet.coordination.priority`).
 
 The class is a frozen dataclass that names itself for the runtime codec
-(``MESSAGE_TYPE`` / ``SCHEMA_VERSION``; ``ltlfleet.runtime.codec.encode`` turns it into
+(``MESSAGE_TYPE`` / ``SCHEMA_VERSION``; ``ltlfleet.transport.codec.encode`` turns it into
 compact sorted JSON bytes and ``decode`` back). Coordination sits below the runtime and
 does not import the codec; :meth:`to_dict` / :meth:`from_dict` give the same plain form
 for other transports. Version 1 fields are listed below; bump the version if one

@@ -17,8 +17,8 @@ import math
 from collections.abc import Sequence
 
 from ltlfleet.control.nominal import PlanProgress
-from ltlfleet.control.steering import end_pose
-from ltlfleet.control.tree_checks import arc_sagitta, is_obstacles_free, point_shape_distance
+from ltlfleet.control.tree.checks import arc_sagitta, is_obstacles_free, point_shape_distance
+from ltlfleet.control.tree.steering import end_pose
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import MovingDisc, Point, Pose, Shape
 from ltlfleet.world.regions import Workspace
@@ -94,7 +94,7 @@ def wall_stop(
     """``cmd``, or ``cmd`` with v = 0 if its next ``dt_s`` would hit a wall.
 
     The motion of one tick is an exact arc; it is checked (chord less sagitta, the
-    clearance rule of :mod:`ltlfleet.control.tree_checks`) against the static obstacles
+    clearance rule of :mod:`ltlfleet.control.tree.checks`) against the static obstacles
     and blocked regions with the footprint, and its end must stay inside the workspace
     bounds. Every command the local-comm strategy issues passes here, so whatever
     produced it (a local branch, the nominal follower, the region-centre detour), the

@@ -14,7 +14,7 @@ import itertools
 import math
 from collections.abc import Sequence
 
-from ltlfleet.control.tree_checks import regions_entered
+from ltlfleet.control.tree.checks import regions_entered
 from ltlfleet.geometry import Point
 from ltlfleet.world.regions import Workspace
 

@@ -51,37 +51,22 @@ from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import MovingDisc, Pose
 from ltlfleet.planning import Plan, optimal_plan
-from ltlfleet.runtime.bus import Bus, Subscription
 from ltlfleet.runtime.recovery import keeps_plan, recoverable, recovery_command, recovery_target
 from ltlfleet.runtime.strategies import (
     AgentContext,
     Event,
-    EventKind,
     Observation,
     Received,
     Strategy,
 )
+from ltlfleet.sim.events import TimedEvent
 from ltlfleet.sim.sensing import Detections
+from ltlfleet.transport.bus import Bus, Subscription
+from ltlfleet.transport.topics import TOPIC_PREFIX, topic_for
 
 __all__ = ["TOPIC_PREFIX", "Agent", "AgentStep", "TimedEvent", "topic_for"]
 
-TOPIC_PREFIX = "fleet/robot"
 SHIELD_EVENT_GAP_TICKS = 5  # shield changes this many ticks apart are separate interventions
-
-
-def topic_for(robot: str, channel: str) -> str:
-    """The topic a robot publishes a channel on: ``fleet/robot/<robot>/<channel>``."""
-    return f"{TOPIC_PREFIX}/{robot}/{channel}"
-
-
-@dataclass(frozen=True, slots=True)
-class TimedEvent:
-    """An event with its time and robot, as the report lists it."""
-
-    time_s: float
-    robot: str
-    kind: EventKind
-    detail: str = ""
 
 
 @dataclass(frozen=True, slots=True)

@@ -3,7 +3,7 @@
 :func:`run_agent` builds the robot's :class:`~ltlfleet.runtime.agent.Agent` (the same
 class, strategy and messages as in-process; only the bus differs), declares the
 liveliness token ``NS/alive/agent/<robot>``, and then for every
-:class:`~ltlfleet.runtime.wire.WorldView` it receives:
+:class:`~ltlfleet.transport.wire.WorldView` it receives:
 
 1. it takes the newest view (older ones that queued up are skipped: acting on stale
    poses would be worse than acting once on the newest);
@@ -11,12 +11,12 @@ liveliness token ``NS/alive/agent/<robot>``, and then for every
    a view lost in transit cannot make the agent miss a region);
 3. it waits (at most ``broadcast_wait_fraction`` of the tick deadline) until it holds
    every broadcast that the view says its neighbours published at the previous tick
-   (:class:`~ltlfleet.runtime.ticked_bus.TickedBus`: broadcasts of tick k are heard at
+   (:class:`~ltlfleet.transport.ticked.TickedBus`: broadcasts of tick k are heard at
    tick k + 1 exactly, as in-process, however loaded the machine; one that misses the
    wait is counted late and reported in the command);
 4. it drains its inbox (neighbours' broadcasts), steps the agent, publishes the
    strategy's broadcasts (framed with the tick) and replies with a
-   :class:`~ltlfleet.runtime.wire.CommandMsg` for that tick, which counts them.
+   :class:`~ltlfleet.transport.wire.CommandMsg` for that tick, which counts them.
 
 Rejoining: the first view an agent gets carries the robot's current region and Büchi
 set. If the run is already under way (tick > 0) the agent *resumes*: it replans from
@@ -38,17 +38,17 @@ from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError, LtlfleetError
 from ltlfleet.logic import parse
 from ltlfleet.planning import compile_drivable, optimal_plan
-from ltlfleet.runtime import codec
 from ltlfleet.runtime.agent import TOPIC_PREFIX, Agent
-from ltlfleet.runtime.bus import LivelinessBus, wait_for_sample
 from ltlfleet.runtime.setup import RobotParts, robot_parts
 from ltlfleet.runtime.strategies import (
     Event,
     HumanView,
 )
-from ltlfleet.runtime.ticked_bus import TickedBus
-from ltlfleet.runtime.wire import CommandMsg, SimStatus, Topics, WorldView
 from ltlfleet.sim.sensing import Detections
+from ltlfleet.transport import codec
+from ltlfleet.transport.bus import LivelinessBus, wait_for_sample
+from ltlfleet.transport.ticked import TickedBus
+from ltlfleet.transport.wire import CommandMsg, SimStatus, Topics, WorldView
 from ltlfleet.world.scenario import Scenario
 
 __all__ = ["AgentSummary", "prepare_agent", "run_agent"]

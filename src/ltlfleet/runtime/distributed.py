@@ -31,14 +31,14 @@ from pathlib import Path
 import numpy as np
 
 from ltlfleet.errors import LtlfleetError
-from ltlfleet.runtime.bus import Bus, LivelinessBus
-from ltlfleet.runtime.faults import FaultyBus
 from ltlfleet.runtime.procs import ProcessGroup, ltlfleet_argv
 from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.sim_server import SimServer, TransportStats
 from ltlfleet.runtime.tick_hook import TickHook
-from ltlfleet.runtime.wire import Topics
-from ltlfleet.runtime.zenoh_bus import ZenohBus, ZenohSettings, free_tcp_port
+from ltlfleet.transport.bus import Bus, LivelinessBus
+from ltlfleet.transport.faults import FaultyBus
+from ltlfleet.transport.wire import Topics
+from ltlfleet.transport.zenoh_bus import ZenohBus, ZenohSettings, free_tcp_port
 from ltlfleet.world.config import RuntimeParams
 from ltlfleet.world.scenario import Scenario
 
@@ -63,7 +63,7 @@ batches by default; an express message fills a batch) is still full after
 the transmit task easily misses 1 ms, and a lost view or command costs the lockstep
 clock a whole tick deadline (and a fault-free run its determinism). A deeper queue and
 a 1 s wait make a fault-free run lossless in practice; faults are injected on purpose
-by :class:`~ltlfleet.runtime.faults.FaultyBus` instead.
+by :class:`~ltlfleet.transport.faults.FaultyBus` instead.
 """
 
 

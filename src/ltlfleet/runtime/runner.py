@@ -27,13 +27,13 @@ from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Point
 from ltlfleet.planning import Plan
 from ltlfleet.runtime.agent import Agent, TimedEvent
-from ltlfleet.runtime.bus import Bus, InProcessBus
 from ltlfleet.runtime.metrics import CollisionTotals, MetricsAccumulator, RobotStats
 from ltlfleet.runtime.strategies import AgentContext, HumanInputSource, HumanView, Strategy
 from ltlfleet.runtime.tick_hook import TickHook, TickState
 from ltlfleet.sim.collisions import obstacle_field, step_geometry
 from ltlfleet.sim.sensing import detections_for_all
 from ltlfleet.sim.world import SimModel, WorldState, initial_world, step_world
+from ltlfleet.transport.bus import Bus, InProcessBus
 
 __all__ = ["RunResult", "Trace", "run"]
 

@@ -28,7 +28,6 @@ from ltlfleet.humans.walkers import GoalSeeking, PersonModel, RandomWalk, Script
 from ltlfleet.logic import parse
 from ltlfleet.planning import Plan, Task, compile_drivable, optimal_plan
 from ltlfleet.runtime.agent import TimedEvent
-from ltlfleet.runtime.bus import Bus
 from ltlfleet.runtime.runner import RunResult, run
 from ltlfleet.runtime.strategies import (
     AgentContext,
@@ -40,6 +39,7 @@ from ltlfleet.runtime.strategies import (
 )
 from ltlfleet.runtime.tick_hook import TickHook
 from ltlfleet.sim.world import RobotModel, SimModel
+from ltlfleet.transport.bus import Bus
 from ltlfleet.world import Workspace
 from ltlfleet.world.scenario import Scenario
 from ltlfleet.world.scenario_models import PersonSpec, RandomWalkMotion, ScriptedMotion

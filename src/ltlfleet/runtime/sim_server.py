@@ -7,12 +7,12 @@
 2. liveliness: which agents are up (``NS/alive/agent/<robot>``). An agent that
    vanished is *lost*: its robot is halted (zero command) until an agent for it comes
    back (*rejoined*); both are events in the report;
-3. one :class:`~ltlfleet.runtime.wire.WorldView` per robot on ``NS/sim/view/<robot>``:
+3. one :class:`~ltlfleet.transport.wire.WorldView` per robot on ``NS/sim/view/<robot>``:
    pose, region and Büchi set as the simulator tracks them, the detections inside the
    robot's sensing radius, whether it is halted, and how many broadcasts each sensed
    robot said (in its command of tick k - 1) it published, so the agent can wait for
    exactly those before it decides (the in-process rule: heard at the next tick);
-4. the server waits for a :class:`~ltlfleet.runtime.wire.CommandMsg` of tick k from
+4. the server waits for a :class:`~ltlfleet.transport.wire.CommandMsg` of tick k from
    every live agent, at most ``tick_timeout_s`` of wall clock, then applies what has
    arrived. A robot without a command for tick k holds still (zero command, the safe
    choice for a unicycle); a command for an earlier tick is **late**: counted and
@@ -39,17 +39,17 @@ from ltlfleet.errors import FormatError, LtlfleetError
 from ltlfleet.geometry import Point, Pose
 from ltlfleet.logic import parse
 from ltlfleet.planning import Plan, Task, compile_drivable, optimal_plan
-from ltlfleet.runtime import codec
 from ltlfleet.runtime.agent import TimedEvent
-from ltlfleet.runtime.bus import LivelinessBus, wait_for_sample
 from ltlfleet.runtime.metrics import MetricsAccumulator
 from ltlfleet.runtime.runner import RunResult, Trace
 from ltlfleet.runtime.setup import person_model
 from ltlfleet.runtime.tick_hook import TickHook, TickState
-from ltlfleet.runtime.wire import CommandMsg, SentCount, SimStatus, Topics, WorldView
 from ltlfleet.sim.collisions import obstacle_field, step_geometry
 from ltlfleet.sim.sensing import detections_from_distances
 from ltlfleet.sim.world import RobotModel, SimModel, initial_world, step_world
+from ltlfleet.transport import codec
+from ltlfleet.transport.bus import LivelinessBus, wait_for_sample
+from ltlfleet.transport.wire import CommandMsg, SentCount, SimStatus, Topics, WorldView
 from ltlfleet.world.config import RuntimeParams
 from ltlfleet.world.scenario import Scenario
 from ltlfleet.world.scenario_models import RandomWalkMotion

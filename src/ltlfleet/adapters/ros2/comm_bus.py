@@ -1,11 +1,11 @@
 """The agents' bus over ROS 2: every robot's broadcasts on one shared topic.
 
-:class:`RosCommBus` is a :class:`~ltlfleet.runtime.bus.Bus` for the runtime
+:class:`RosCommBus` is a :class:`~ltlfleet.transport.bus.Bus` for the runtime
 :class:`~ltlfleet.runtime.agent.Agent`: ``publish(topic, payload)`` sends one
 ``std_msgs/String`` on :data:`~ltlfleet.adapters.ros2.names.COMM_TOPIC` holding the
 bus topic, a newline and the payload -- the local trajectories of ``local-comm``,
-encoded by :mod:`ltlfleet.runtime.codec` exactly as on Zenoh. What arrives is handed to
-an :class:`~ltlfleet.runtime.bus.InProcessBus`, whose subscriptions the agent drains
+encoded by :mod:`ltlfleet.transport.codec` exactly as on Zenoh. What arrives is handed to
+an :class:`~ltlfleet.transport.bus.InProcessBus`, whose subscriptions the agent drains
 at its tick, so the agent's code is the same as in-process and over Zenoh.
 """
 
@@ -15,7 +15,7 @@ from typing import Any
 
 from ltlfleet.adapters.ros2.names import QOS
 from ltlfleet.adapters.ros2.seam import qos, ros
-from ltlfleet.runtime.bus import InProcessBus, Subscription
+from ltlfleet.transport.bus import InProcessBus, Subscription
 
 __all__ = ["RosCommBus", "pack", "unpack"]
 

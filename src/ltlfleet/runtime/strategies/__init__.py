@@ -62,11 +62,12 @@ import importlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Generic, Literal, Protocol, TypeVar
+from typing import TYPE_CHECKING, Any, Generic, Protocol, TypeVar
 
 from ltlfleet.dynamics import Command, UnicycleParams
 from ltlfleet.errors import ScenarioError
 from ltlfleet.geometry import Point, Pose
+from ltlfleet.sim.events import Event, EventKind
 from ltlfleet.sim.sensing import SensedDisc
 from ltlfleet.world import TransitionSystem, Workspace
 from ltlfleet.world.config import (
@@ -105,40 +106,6 @@ __all__ = [
 
 M = TypeVar("M")
 
-EventKind = Literal[
-    "replan",
-    "conflict",
-    "mpc_activation",
-    "solver_failure",
-    "takeover",
-    "handback",
-    "hold",
-    "deviation",
-    "trap_entry",
-    "collision",
-    "message_late",
-    "message_dropped",
-    "human_input_unavailable",
-    "agent_lost",
-    "agent_rejoined",
-    "veto",
-    "task_changed",
-    "task_rejected",
-    "input_stale",
-    "shield",
-    "recovery",
-    "task_lost",
-]
-
-
-@dataclass(frozen=True, slots=True)
-class Event:
-    """Something worth a line in the report; the agent stamps time and robot."""
-
-    kind: EventKind
-    detail: str = ""
-
-
 @dataclass(frozen=True, slots=True)
 class Outgoing:
     """A message to broadcast; published on ``fleet/robot/<sender>/<channel>``."""
@@ -149,7 +116,7 @@ class Outgoing:
 
 @dataclass(frozen=True, slots=True)
 class Received:
-    """A message from a neighbour, as bytes (decode with ``ltlfleet.runtime.codec``)."""
+    """A message from a neighbour, as bytes (decode with ``ltlfleet.transport.codec``)."""
 
     channel: str
     sender: str

@@ -10,7 +10,7 @@ an ``mpc_activation`` event for each and keeps the count in its memory. A failed
 gives the safe stop ``Command(0, 0)`` and a ``solver_failure`` event; it never raises.
 
 Two robots meeting head-on would mirror each other forever (back off, come back, in
-step); the right-hand passing rule (:mod:`ltlfleet.control.mpc_passing`) breaks that
+step); the right-hand passing rule (:mod:`ltlfleet.control.mpc.passing`) breaks that
 symmetry without communication: a robot in the way makes the MPC track a point beside
 it on the right, and a robot being passed is held in view for ``pass_hold_s`` at its
 last position so the nominal controller does not undo the sidestep (docs/mpc.md).
@@ -37,7 +37,7 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from ltlfleet.control.mpc import (
+from ltlfleet.control.mpc.controller import (
     MovingDisc,
     MpcProblem,
     MpcResult,
@@ -45,8 +45,8 @@ from ltlfleet.control.mpc import (
     MpcWarmStart,
     build_mpc,
 )
-from ltlfleet.control.mpc_passing import PassingRule, in_the_way, passing_point
-from ltlfleet.control.mpc_problem import shape_distance
+from ltlfleet.control.mpc.passing import PassingRule, in_the_way, passing_point
+from ltlfleet.control.mpc.problem import shape_distance
 from ltlfleet.control.nominal import (
     PlanProgress,
     nominal_command,

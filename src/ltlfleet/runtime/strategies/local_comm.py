@@ -14,7 +14,7 @@ Every tick the robot (section III-A of the paper):
    they outrank every robot). With no higher-priority conflict it keeps its plan;
 4. otherwise it yields: the conflict regions (the regions its trajectory shares with
    higher-priority neighbours' trajectories) are O_conf, Algorithm 1
-   (:func:`~ltlfleet.control.sampling_tree.grow_local_tree`) grows a tree to a leaf
+   (:func:`~ltlfleet.control.tree.sampling.grow_local_tree`) grows a tree to a leaf
    outside the sensing disc, and the global replan
    (:func:`~ltlfleet.planning.optimal_plan`) runs from the leaf's (region, Büchi set)
    with O_conf blocked. The robot replays the branch's inputs (exact for the unicycle),
@@ -46,8 +46,8 @@ from typing import Literal
 import numpy as np
 
 from ltlfleet.control.nominal import PlanProgress, nominal_command, start_progress
-from ltlfleet.control.sampling_tree import LocalTreeResult, TreeContext, grow_local_tree
-from ltlfleet.control.steering import end_pose
+from ltlfleet.control.tree.sampling import LocalTreeResult, TreeContext, grow_local_tree
+from ltlfleet.control.tree.steering import end_pose
 from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts, outranks
 from ltlfleet.coordination.motion import detour_point, safety_stop, upcoming_regions, wall_stop
 from ltlfleet.coordination.people import person_conflicts
@@ -57,9 +57,9 @@ from ltlfleet.dynamics import Command
 from ltlfleet.errors import FormatError, InfeasibleTaskError
 from ltlfleet.geometry import MovingDisc, Point, Pose
 from ltlfleet.planning import Plan, optimal_plan
-from ltlfleet.runtime import codec
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation, Outgoing
 from ltlfleet.runtime.strategies.nominal import lost_event, task_lost
+from ltlfleet.transport import codec
 
 __all__ = ["CHANNEL", "BranchStep", "LocalCommMemory", "LocalCommStrategy", "make"]
 

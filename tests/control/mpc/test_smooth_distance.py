@@ -9,9 +9,9 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ltlfleet.control.mpc_problem import halfplanes, shape_distance
-from ltlfleet.control.smooth_distance import NUMPY_OPS as OPS
-from ltlfleet.control.smooth_distance import (
+from ltlfleet.control.mpc.problem import halfplanes, shape_distance
+from ltlfleet.control.mpc.smooth_distance import NUMPY_OPS as OPS
+from ltlfleet.control.mpc.smooth_distance import (
     beta_from_smoothing,
     disc_smooth_distance,
     polygon_signed_distance,

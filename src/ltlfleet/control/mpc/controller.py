@@ -21,10 +21,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ltlfleet.control import casadi_ocp
-from ltlfleet.control.mpc_checks import penetration_m, restart_guesses, tracking_guess
-from ltlfleet.control.mpc_layout import OcpLayout, clip_guess_to_workspace, pack_parameters
-from ltlfleet.control.mpc_problem import (
+from ltlfleet.control.mpc import casadi_ocp
+from ltlfleet.control.mpc.checks import penetration_m, restart_guesses, tracking_guess
+from ltlfleet.control.mpc.layout import (
+    OcpLayout,
+    clip_guess_to_workspace,
+    pack_parameters,
+)
+from ltlfleet.control.mpc.problem import (
     MpcProblem,
     MpcResult,
     MpcStatus,

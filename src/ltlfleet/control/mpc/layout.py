@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ltlfleet.control.mpc_problem import HalfPlaneRow, MpcProblem, halfplanes
+from ltlfleet.control.mpc.problem import HalfPlaneRow, MpcProblem, halfplanes
 from ltlfleet.errors import SolverError
 from ltlfleet.geometry import Pose, Shape
 

@@ -9,12 +9,12 @@ import pytest
 
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Point, Pose
-from ltlfleet.runtime import codec
-from ltlfleet.runtime.bus import InProcessBus, Sample
-from ltlfleet.runtime.faults import FaultyBus
 from ltlfleet.runtime.strategies import Event
-from ltlfleet.runtime.wire import CommandMsg, Topics, WorldView
 from ltlfleet.sim.sensing import SensedDisc
+from ltlfleet.transport import codec
+from ltlfleet.transport.bus import InProcessBus, Sample
+from ltlfleet.transport.faults import FaultyBus
+from ltlfleet.transport.wire import CommandMsg, Topics, WorldView
 
 
 def test_drop_fraction_is_seeded_and_close_to_target() -> None:

@@ -16,7 +16,7 @@ topic                                 from -> to   message
 ``NS/alive/agent/<robot>``            liveliness   the agent of ``<robot>`` is up
 ====================================  ===========  ====================================
 
-Every payload is a codec message (:mod:`ltlfleet.runtime.codec`): JSON with a type name
+Every payload is a codec message (:mod:`ltlfleet.transport.codec`): JSON with a type name
 and a schema version, so that a mismatched build is refused with a clear error rather
 than misread. :func:`register_wire_types` registers them (idempotent).
 
@@ -37,9 +37,9 @@ from typing import ClassVar, Literal
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import FormatError
 from ltlfleet.geometry import Point, Pose
-from ltlfleet.runtime import codec
-from ltlfleet.runtime.strategies import Event
+from ltlfleet.sim.events import Event
 from ltlfleet.sim.sensing import SensedDisc
+from ltlfleet.transport import codec
 
 __all__ = [
     "DEFAULT_NAMESPACE",

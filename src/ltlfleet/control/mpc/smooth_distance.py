@@ -14,7 +14,7 @@ gradient vanishes where the optimiser needs it most. We use instead
   pushing outwards from deep inside (``1/d ~ |s| / f^2``).
 
 The formulas are written once against a tiny :class:`Ops` protocol so that the same code
-builds the CasADi expressions (in :mod:`ltlfleet.control.casadi_ocp`) and evaluates with
+builds the CasADi expressions (in :mod:`ltlfleet.control.mpc.casadi_ocp`) and evaluates with
 numpy (here), which is what the tests compare against exact geometry.
 """
 

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ltlfleet.control.steering import SteerParams, end_pose, steer
+from ltlfleet.control.tree.steering import SteerParams, end_pose, steer
 from ltlfleet.dynamics import Command, UnicycleParams, step_unicycle
 from ltlfleet.geometry import Pose, wrap_angle
 

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 from ltlfleet.errors import FormatError
 from ltlfleet.geometry import Pose
-from ltlfleet.runtime import codec
+from ltlfleet.transport import codec
 
 
 class Mode(enum.Enum):

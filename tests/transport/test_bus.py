@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ltlfleet.runtime.bus import (
+from ltlfleet.transport.bus import (
     Bus,
     InProcessBus,
     LivelinessBus,

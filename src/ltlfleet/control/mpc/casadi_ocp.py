@@ -15,8 +15,8 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
-from ltlfleet.control.mpc_layout import DISC_FIELDS, OcpLayout
-from ltlfleet.control.smooth_distance import (
+from ltlfleet.control.mpc.layout import DISC_FIELDS, OcpLayout
+from ltlfleet.control.mpc.smooth_distance import (
     HalfPlane,
     Scalar,
     beta_from_smoothing,

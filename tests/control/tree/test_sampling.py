@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from ltlfleet.control.sampling_tree import (
+from ltlfleet.control.tree.checks import point_segment_distance
+from ltlfleet.control.tree.sampling import (
     LocalTreeResult,
     TreeContext,
     TreeNode,
@@ -15,7 +16,6 @@ from ltlfleet.control.sampling_tree import (
     grow_local_tree,
     retrack,
 )
-from ltlfleet.control.tree_checks import point_segment_distance
 from ltlfleet.dynamics import UnicycleParams, step_unicycle
 from ltlfleet.geometry import (
     Box,

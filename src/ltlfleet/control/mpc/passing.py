@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ltlfleet.control.mpc_problem import shape_distance
+from ltlfleet.control.mpc.problem import shape_distance
 from ltlfleet.geometry import Box, MovingDisc, Point, Pose, Shape
 
 __all__ = ["PassingRule", "in_the_way", "passing_point"]

@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from ltlfleet.control.mpc_problem import MpcProblem, halfplanes
+from ltlfleet.control.mpc.problem import MpcProblem, halfplanes
 from ltlfleet.dynamics import Command, UnicycleParams, step_unicycle
 from ltlfleet.geometry import Pose, Shape
 

@@ -2,7 +2,7 @@
 
 Everything a robot's agent says or hears goes over a bus, so the agent loop is the same
 code whether the team shares one Python process (``InProcessBus``) or runs one process
-per robot over Zenoh (:class:`ltlfleet.runtime.zenoh_bus.ZenohBus`).
+per robot over Zenoh (:class:`ltlfleet.transport.zenoh_bus.ZenohBus`).
 
 Model
 -----
@@ -12,7 +12,7 @@ Model
   ``*`` matches exactly one chunk, ``**`` matches any number of chunks, zero included
   (``fleet/robot/*/pose``, ``fleet/**``). A wildcard must be a whole chunk.
 * ``publish(topic, payload)`` carries opaque bytes; typed, versioned messages are turned
-  into bytes by :mod:`ltlfleet.runtime.codec`.
+  into bytes by :mod:`ltlfleet.transport.codec`.
 * ``subscribe(key_expr)`` returns a :class:`Subscription`; ``drain()`` returns the samples
   that arrived since the previous drain, oldest first. Subscriptions never call back into
   user code, so an agent reads its inbox at a point of its own choosing in its loop.

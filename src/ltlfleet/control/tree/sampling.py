@@ -9,7 +9,7 @@ an accepted node leaves the sensing disc ``B(p_i, R_i)``; that node is the leaf
    (position uniform over the disc, heading uniform), drawn from the caller's
    ``numpy.random.Generator`` (reproducible);
 2. ``nearest``: the node closest to the sample in position;
-3. the steering problem ``P(xi_n, xi_s, tau_s)`` (:mod:`ltlfleet.control.steering`);
+3. the steering problem ``P(xi_n, xi_s, tau_s)`` (:mod:`ltlfleet.control.tree.steering`);
 4. ``trackBuchiStates``: the edge (the exact unicycle arc) is cut into sub-steps of at
    most ``edge_resolution_m``; every region the arc enters, in order (an exact cell
    walk on grids, corners included), updates the set with ``task.advance`` -- the
@@ -43,14 +43,14 @@ from typing import Protocol
 
 import numpy as np
 
-from ltlfleet.control.steering import SteerParams, end_pose, steer
-from ltlfleet.control.tree_checks import (
+from ltlfleet.control.tree.checks import (
     arc_sagitta,
     is_obstacles_free,
     point_shape_distance,
     regions_entered,
     safe_motion,
 )
+from ltlfleet.control.tree.steering import SteerParams, end_pose, steer
 from ltlfleet.dynamics import Command, UnicycleParams
 from ltlfleet.geometry import Box, MovingDisc, Point, Pose, Shape
 from ltlfleet.world.config import LocalCommParams

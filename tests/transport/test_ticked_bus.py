@@ -10,16 +10,16 @@ import time
 
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Point, Pose
-from ltlfleet.runtime.bus import InProcessBus
-from ltlfleet.runtime.ticked_bus import TickedBus
-from ltlfleet.runtime.wire import (
+from ltlfleet.sim.sensing import SensedDisc
+from ltlfleet.transport.bus import InProcessBus
+from ltlfleet.transport.ticked import TickedBus
+from ltlfleet.transport.wire import (
     BroadcastHeader,
     SentCount,
     WorldView,
     unwrap_broadcast,
     wrap_broadcast,
 )
-from ltlfleet.sim.sensing import SensedDisc
 
 KEY = "fleet/robot/*/traj"
 

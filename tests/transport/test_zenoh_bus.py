@@ -15,9 +15,9 @@ from typing import ClassVar
 import pytest
 
 from ltlfleet.errors import LtlfleetError
-from ltlfleet.runtime import codec
-from ltlfleet.runtime.bus import Bus, LivelinessBus, Sample, Subscription
-from ltlfleet.runtime.zenoh_bus import ZenohBus, ZenohSettings, free_tcp_port
+from ltlfleet.transport import codec
+from ltlfleet.transport.bus import Bus, LivelinessBus, Sample, Subscription
+from ltlfleet.transport.zenoh_bus import ZenohBus, ZenohSettings, free_tcp_port
 
 pytest.importorskip("zenoh")
 

@@ -1,6 +1,6 @@
 """The data of one MPC solve (eq. (3)): what the robot senses and where it must go.
 
-Everything here is plain immutable data; :mod:`ltlfleet.control.mpc` turns it into the
+Everything here is plain immutable data; :mod:`ltlfleet.control.mpc.controller` turns it into the
 numeric parameter vector of the solver built once per robot.
 
 Shapes enter the optimal control problem as convex sets of outward half-planes

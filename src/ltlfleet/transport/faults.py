@@ -1,6 +1,6 @@
 """Message faults for testing the runtime: drop or delay a seeded fraction of publishes.
 
-:class:`FaultyBus` wraps any :class:`~ltlfleet.runtime.bus.Bus`. For each publish on a
+:class:`FaultyBus` wraps any :class:`~ltlfleet.transport.bus.Bus`. For each publish on a
 topic it applies to, it draws from its own ``numpy.random.Generator``: with probability
 ``drop_fraction`` the message is never sent; otherwise, with probability
 ``delay_fraction``, it is sent ``delay_s`` seconds (wall clock) later by a background
@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ltlfleet.runtime.bus import Bus, LivelinessToken, Subscription
+from ltlfleet.transport.bus import Bus, LivelinessToken, Subscription
 
 __all__ = ["FaultStats", "FaultyBus"]
 

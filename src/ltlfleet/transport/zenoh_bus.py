@@ -1,4 +1,4 @@
-"""``ZenohBus``: the :class:`~ltlfleet.runtime.bus.Bus` protocol over Eclipse Zenoh.
+"""``ZenohBus``: the :class:`~ltlfleet.transport.bus.Bus` protocol over Eclipse Zenoh.
 
 This is the one module that imports ``zenoh`` (PyPI ``eclipse-zenoh``, extra ``zenoh``);
 the import is lazy and a missing package raises
@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from ltlfleet.errors import LtlfleetError, MissingExtraError
-from ltlfleet.runtime.bus import (
+from ltlfleet.transport.bus import (
     LivelinessToken,
     Sample,
     Subscription,

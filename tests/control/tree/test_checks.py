@@ -7,7 +7,7 @@ import math
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ltlfleet.control.tree_checks import (
+from ltlfleet.control.tree.checks import (
     MovingDisc,
     is_obstacles_free,
     regions_entered,

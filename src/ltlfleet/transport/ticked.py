@@ -9,7 +9,7 @@ would then hear it a tick late, silently. :class:`TickedBus` keeps the rule with
 bookkeeping instead of timing:
 
 * every broadcast the agent publishes is framed with the tick it answers
-  (:func:`~ltlfleet.runtime.wire.wrap_broadcast`) and counted per channel;
+  (:func:`~ltlfleet.transport.wire.wrap_broadcast`) and counted per channel;
   :meth:`TickedBus.take_sent` gives the counts for the agent's command;
 * the simulator copies the counts of tick k of the robots a robot senses into its view
   of tick k + 1; :meth:`TickedBus.await_announced` waits (bounded, sleeping on the
@@ -25,15 +25,15 @@ from __future__ import annotations
 import time
 
 from ltlfleet.errors import LtlfleetError
-from ltlfleet.runtime.agent import TOPIC_PREFIX, topic_for
-from ltlfleet.runtime.bus import (
+from ltlfleet.transport.bus import (
     LivelinessBus,
     Sample,
     Subscription,
     key_matches,
     wait_for_sample,
 )
-from ltlfleet.runtime.wire import (
+from ltlfleet.transport.topics import TOPIC_PREFIX, topic_for
+from ltlfleet.transport.wire import (
     BroadcastHeader,
     SentCount,
     WorldView,

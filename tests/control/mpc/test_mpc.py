@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ltlfleet.control.mpc import (
+from ltlfleet.control.mpc.controller import (
     MovingDisc,
     MpcProblem,
     MpcSolver,
@@ -17,7 +17,7 @@ from ltlfleet.control.mpc import (
     MpcWarmStart,
     build_mpc,
 )
-from ltlfleet.control.mpc_problem import halfplanes, shape_distance
+from ltlfleet.control.mpc.problem import halfplanes, shape_distance
 from ltlfleet.dynamics import UnicycleParams, step_unicycle
 from ltlfleet.geometry import Box, Point, Polygon, Pose
 from ltlfleet.world.config import MpcParams
@@ -218,7 +218,7 @@ def test_halfplanes_of_a_nonconvex_polygon_are_its_hull() -> None:
 def test_relaxed_arena_bound_contains_the_robot_but_never_creeps_out() -> None:
     """Relaxing the arena bound to ``x0 - room`` every tick let a robot pressed against
     the edge creep out 2 cm per tick; inside the arena the bound now stops 5 mm short."""
-    from ltlfleet.control.mpc_layout import EDGE_M, RELAX_ROOM_M, _relaxed_low
+    from ltlfleet.control.mpc.layout import EDGE_M, RELAX_ROOM_M, _relaxed_low
 
     assert _relaxed_low(0.0, 0.05, 0.5) == 0.05  # well inside: the margin
     assert _relaxed_low(0.0, 0.05, 0.06) == pytest.approx(0.06 - RELAX_ROOM_M)

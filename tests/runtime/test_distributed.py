@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from ltlfleet.cli._distributed import parse_restart
 from ltlfleet.cli.main import main
-from ltlfleet.cli.sim import parse_restart
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import FormatError, ScenarioError
 from ltlfleet.geometry import Pose

@@ -72,7 +72,7 @@ def run_live_command(
     args: argparse.Namespace, sc: Scenario, out: Path, console: Console | None
 ) -> int:
     """The body of ``ltlfleet run --live`` (or ``--replay-inputs``)."""
-    from ltlfleet.cli.run import report_and_print
+    from ltlfleet.cli._outputs import report_and_print
     from ltlfleet.runtime.setup import prepare, run_scenario
 
     if args.distributed:
@@ -116,7 +116,7 @@ def _distributed(
     args: argparse.Namespace, sc: Scenario, out: Path, console: Console | None
 ) -> int:
     """``ltlfleet run --distributed --live``: the page watches and paces the run."""
-    from ltlfleet.cli.sim import run_distributed_command
+    from ltlfleet.cli._distributed import run_distributed_command
     from ltlfleet.runtime.sim_server import world_model
 
     if args.mcap is not None or args.foxglove is not None or args.replay_inputs is not None:

@@ -18,7 +18,8 @@ from rich.console import Console
 
 from ltlfleet.cli._console import table_console
 from ltlfleet.cli._options import positive_seconds
-from ltlfleet.cli.run import execute, summary_table
+from ltlfleet.cli._outputs import summary_table
+from ltlfleet.cli.run import execute
 from ltlfleet.errors import ScenarioError
 from ltlfleet.io.scenario import parse_scenario_text
 

@@ -73,7 +73,7 @@ def _summary(report: dict[str, Any], out: Path, png: Path) -> None:
 def _handler(args: argparse.Namespace) -> int:
     from ltlfleet.adapters.ros2.process import simulate
     from ltlfleet.adapters.ros2.seam import ros
-    from ltlfleet.cli.sim import write_outputs
+    from ltlfleet.cli._distributed import write_distributed_outputs as write_outputs
 
     ros()
     exit_on_sigterm()
@@ -95,8 +95,8 @@ def run_ros_command(
     from ltlfleet.adapters.ros2.launch import run_ros
     from ltlfleet.adapters.ros2.seam import ros
     from ltlfleet.cli._console import table_console
-    from ltlfleet.cli.run import summary_table
-    from ltlfleet.cli.sim import write_outputs
+    from ltlfleet.cli._distributed import write_distributed_outputs as write_outputs
+    from ltlfleet.cli._outputs import summary_table
 
     ros()
     if console is not None:

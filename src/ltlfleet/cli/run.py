@@ -15,18 +15,16 @@ from typing import Any
 
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-from rich.table import Table
 
-from ltlfleet.cli._console import table_console
 from ltlfleet.cli._options import (
     add_budget_argument,
     budget_overrides,
     nonnegative_int,
     positive_seconds,
 )
+from ltlfleet.cli._outputs import print_summary, write_outputs
 from ltlfleet.cli._progress import stage
 from ltlfleet.errors import ScenarioError
-from ltlfleet.io.report import build_report, write_report
 from ltlfleet.io.scenario import load_scenario
 from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.setup import prepare, run_scenario
@@ -62,7 +60,7 @@ def register(subparsers: Any) -> None:
     p.add_argument("--animate", action="store_true", help="also write trajectories.gif")
     p.add_argument("--quiet", action="store_true", help="no progress bar or table")
     add_budget_argument(p)
-    from ltlfleet.cli.sim import add_distributed_arguments  # distributed runtime (H8)
+    from ltlfleet.cli._distributed import add_distributed_arguments  # distributed runtime
 
     add_distributed_arguments(p)
     p.add_argument("--ros", action="store_true",
@@ -72,33 +70,6 @@ def register(subparsers: Any) -> None:
 
     add_live_arguments(p)
     p.set_defaults(func=_handler)
-
-
-def _fmt(x: Any) -> str:
-    if x is None:
-        return "-"
-    if isinstance(x, bool):
-        return "yes" if x else "NO"
-    if isinstance(x, float):
-        return f"{x:.3f}"
-    return str(x)
-
-
-def summary_table(report: dict[str, Any]) -> Table:
-    """The per-robot summary the command prints."""
-    t = Table(title=f"{report['scenario'] or 'run'}: {report['duration_s']:g} s, "
-              f"seed {report['seed']}")  # fmt: skip
-    cols = [
-        ("robot", "name"), ("strategy", "strategy"), ("satisfied", "satisfied"),
-        ("cycles", "suffix_cycles"), ("replans", "replans"), ("traps", "trap_entries"),
-        ("collisions", "collisions"), ("min d robot", "min_dist_robot_m"),
-        ("min d human", "min_dist_human_m"), ("max |v|", "max_abs_v"), ("max |w|", "max_abs_w"),
-    ]  # fmt: skip
-    for head, _ in cols:
-        t.add_column(head, justify="left" if head in ("robot", "strategy") else "right")
-    for r in report["robots"]:
-        t.add_row(*(_fmt(r[key]) for _, key in cols))
-    return t
 
 
 def execute(
@@ -142,22 +113,6 @@ def execute(
     return result, report, png
 
 
-def write_outputs(
-    result: RunResult, scenario: Scenario, out: Path, *, animate: bool = False
-) -> tuple[dict[str, Any], Path]:
-    """report.json, trajectories.png (and trajectories.gif with ``animate``)."""
-    from ltlfleet.io.plot_run import plot_run
-
-    report = build_report(result, scenario)
-    write_report(report, out / "report.json")
-    png = plot_run(result, scenario, out / "trajectories.png")
-    if animate:
-        from ltlfleet.io.animate import animate_run
-
-        animate_run(result, scenario, out / "trajectories.gif")
-    return report, png
-
-
 def with_shield(scenario: Scenario, choice: str | None) -> Scenario:
     """The scenario with ``shield.enabled`` set from ``--shield on|off`` (None: unchanged)."""
     if choice is None:
@@ -179,7 +134,7 @@ def _handler(args: argparse.Namespace) -> int:
     if wants_live(args):
         return run_live_command(args, scenario, out, console)
     if args.distributed:  # one process per robot over Zenoh (H8)
-        from ltlfleet.cli.sim import run_distributed_command
+        from ltlfleet.cli._distributed import run_distributed_command
 
         return run_distributed_command(args, scenario, out, console)
     if args.ros:  # the simulator node here, one ros-agent process per robot (I15)
@@ -195,33 +150,3 @@ def _handler(args: argparse.Namespace) -> int:
         raise ScenarioError(f"cannot write to {out}: {exc}") from None
     print_summary(args, report, png, out, console)
     return 0
-
-
-def report_and_print(
-    args: argparse.Namespace, result: RunResult, scenario: Scenario, out: Path,
-    console: Console | None,
-) -> None:  # fmt: skip
-    """Write the outputs of a finished run and print its summary (as ``ltlfleet run`` does)."""
-    try:
-        report, png = write_outputs(result, scenario, out, animate=args.animate)
-    except OSError as exc:
-        raise ScenarioError(f"cannot write to {out}: {exc}") from None
-    print_summary(args, report, png, out, console)
-
-
-def print_summary(
-    args: argparse.Namespace, report: dict[str, Any], png: Path, out: Path,
-    console: Console | None,
-) -> None:  # fmt: skip
-    """The table (unless quiet), the totals line and the paths written."""
-    if console is not None:
-        table_console().print(summary_table(report))
-    totals = report["totals"]
-    print(
-        f"collisions {totals['collisions']}, replans {totals['replans_total']}, "
-        f"all satisfied: {'yes' if totals['all_satisfied'] else 'no'}"
-    )
-    print(f"report: {out / 'report.json'}")
-    print(f"figure: {png}")
-    if args.animate:
-        print(f"animation: {out / 'trajectories.gif'}")

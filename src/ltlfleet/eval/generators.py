@@ -31,20 +31,15 @@ from typing import Any
 
 import numpy as np
 
-from ltlfleet.automata.translate import translate
 from ltlfleet.errors import LtlfleetError, ScenarioError
-from ltlfleet.logic import parse
-from ltlfleet.planning import compile_task, optimal_plan
+from ltlfleet.eval.parts import TEMPLATES, Data, heading, mm, robot_entry, walkers
+from ltlfleet.eval.rooms import rooms_family
+from ltlfleet.planning import optimal_plan
+from ltlfleet.planning.robots import compile_robot_tasks
 from ltlfleet.world.scenario import Scenario, scenario_from_dict
 
 __all__ = ["GENERATORS", "Generated", "feasibility_problem", "generate"]
 
-Data = dict[str, Any]
-TEMPLATES = (
-    "[]<> {a} && []<> {b} && [] !{c}",
-    "<> ({a} && <> {b}) && [] !{c}",
-    "[]<> {a} && []<> {b}",
-)
 _ATTEMPTS = 60
 
 
@@ -57,49 +52,13 @@ class Generated:
     meta: dict[str, Any]
 
 
-def _mm(x: float) -> float:
-    return round(float(x), 3)
-
-
 def _centre(cols: int, k: int, cell_m: float = 1.0) -> tuple[float, float]:
     row, col = divmod(k, cols)
-    return _mm((col + 0.5) * cell_m), _mm((row + 0.5) * cell_m)
+    return mm((col + 0.5) * cell_m), mm((row + 0.5) * cell_m)
 
 
 def _task(rng: np.random.Generator, a: str, b: str, c: str) -> str:
     return TEMPLATES[int(rng.integers(len(TEMPLATES)))].format(a=a, b=b, c=c)
-
-
-def _robot(name: str, xy: tuple[float, float], theta: float, task: str) -> Data:
-    return {"name": name, "start": {"x_m": xy[0], "y_m": xy[1], "theta_rad": _mm(theta)},
-            "task": task}  # fmt: skip
-
-
-def _heading(rng: np.random.Generator) -> float:
-    return float(rng.uniform(-math.pi, math.pi))
-
-
-def _walkers(
-    rng: np.random.Generator, points: list[tuple[float, float]], count: int,
-    avoid: list[tuple[float, float]],
-) -> list[Data]:  # fmt: skip
-    """``count`` people walking (goal-seeking or random walk) between ``points``."""
-    people: list[Data] = []
-    starts = [p for p in points if min((math.dist(p, q) for q in avoid), default=9.0) > 1.2]
-    for j in range(count):
-        if not starts:
-            break
-        start = starts.pop(int(rng.integers(len(starts))))
-        speed = _mm(rng.uniform(0.2, 0.6))
-        if rng.random() < 0.7:
-            goals = [points[int(g)] for g in rng.choice(len(points), size=min(3, len(points)),
-                                                       replace=False)]  # fmt: skip
-            motion: Data = {"kind": "goal-seeking", "start": list(start),
-                            "goals": [list(g) for g in goals], "speed_mps": speed}  # fmt: skip
-        else:
-            motion = {"kind": "random-walk", "start": list(start), "speed_mps": speed}
-        people.append({"name": f"person{j}", "radius_m": 0.25, "motion": motion})
-    return people
 
 
 def _grid_data(
@@ -118,7 +77,7 @@ def _grid_data(
     for i, k in enumerate(starts):
         a, b, c = (pool[int(j)] for j in rng.choice(len(pool), size=3, replace=False))
         task = _task(rng, f"R{a + 1}", f"R{b + 1}", f"R{c + 1}")
-        specs.append(_robot(f"robot{i}", _centre(cols, k), _heading(rng), task))
+        specs.append(robot_entry(f"robot{i}", _centre(cols, k), heading(rng), task))
     points = [_centre(cols, k) for k in free]
     avoid = [_centre(cols, k) for k in starts]
     return {
@@ -126,7 +85,7 @@ def _grid_data(
         "workspace": {"grid": {"rows": rows, "cols": cols, "cell_m": 1.0},
                       "obstacles": [f"R{k + 1}" for k in blocked]},
         "robots": specs,
-        "people": _walkers(rng, points, people, avoid),
+        "people": walkers(rng, points, people, avoid),
         "connectivity": int(rng.choice([4, 8])),
     }  # fmt: skip
 
@@ -148,14 +107,14 @@ def hil_family(rng: np.random.Generator, name: str) -> tuple[Data, dict[str, Any
     target = str(rng.choice(["person", "obstacle", "trap", "robot"]))
     people = int(rng.integers(1, 4)) if target == "person" else int(rng.integers(0, 3))
     data = _grid_data(rng, name, size, int(rng.integers(2, 5)), people)
-    start = _mm(rng.uniform(5.0, 40.0))
+    start = mm(rng.uniform(5.0, 40.0))
     data["human_inputs"] = [
         {
             "robot": "robot0",
             "source": "adversarial",
             "target": target,
             "start_s": start,
-            "end_s": _mm(start + rng.uniform(5.0, 30.0)),
+            "end_s": mm(start + rng.uniform(5.0, 30.0)),
         }
     ]
     return data, {"target": target}  # fmt: skip
@@ -182,7 +141,7 @@ def corridor_family(rng: np.random.Generator, name: str) -> tuple[Data, dict[str
         else:  # stays on its side
             a, b = (own[int(j)] for j in rng.choice(len(own), size=2, replace=False))
             task = f"[]<> R{a + 1} && []<> R{b + 1}"
-        specs.append(_robot(f"robot{i}", _centre(cols, start), _heading(rng), task))
+        specs.append(robot_entry(f"robot{i}", _centre(cols, start), heading(rng), task))
     data = {
         "name": name,
         "workspace": {"grid": {"rows": rows, "cols": cols, "cell_m": 1.0},
@@ -194,16 +153,10 @@ def corridor_family(rng: np.random.Generator, name: str) -> tuple[Data, dict[str
     return data, {"swap": swap}
 
 
-def _rooms(rng: np.random.Generator, name: str) -> tuple[Data, dict[str, Any]]:
-    from ltlfleet.eval.rooms import rooms_family
-
-    return rooms_family(rng, name)
-
-
 GENERATORS: dict[str, Callable[[np.random.Generator, str], tuple[Data, dict[str, Any]]]] = {
     "grid": grid_family,
     "corridor": corridor_family,
-    "rooms": _rooms,
+    "rooms": rooms_family,
     "crowd": crowd_family,
     "hil": hil_family,
 }
@@ -211,11 +164,13 @@ GENERATORS: dict[str, Callable[[np.random.Generator, str], tuple[Data, dict[str,
 
 def feasibility_problem(sc: Scenario) -> str | None:
     """Why some robot's task has no accepting run from its start, or None if all have one."""
-    ts = sc.transition_system()
+    try:
+        tasks = compile_robot_tasks(sc)
+    except LtlfleetError as exc:
+        return str(exc)
     for i, r in enumerate(sc.robots):
         try:
-            task = compile_task(ts, translate(parse(r.task)))
-            plan = optimal_plan(task, sc.start_region(i), gamma=sc.gamma, robot=r.name)
+            plan = optimal_plan(tasks[i], sc.start_region(i), gamma=sc.gamma, robot=r.name)
         except LtlfleetError as exc:
             return str(exc)
         if not math.isfinite(plan.cost):

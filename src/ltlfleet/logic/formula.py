@@ -9,36 +9,35 @@ rewriting: constant folding and the temporal laws live in :mod:`ltlfleet.logic.s
 
 from __future__ import annotations
 
-import enum
 from collections.abc import Iterable, Iterator
 from typing import Any, ClassVar
 
+from ltlfleet.logic.ops import BINARY, NARY, TEMPORAL, UNARY, Op
 
-class Op(enum.Enum):
-    """Node kinds. Binary temporal operators take (left, right) in reading order."""
-
-    TRUE = "true"
-    FALSE = "false"
-    AP = "ap"
-    NOT = "!"
-    AND = "&"
-    OR = "|"
-    IMPLIES = "->"
-    EQUIV = "<->"
-    XOR = "xor"
-    X = "X"
-    F = "F"
-    G = "G"
-    U = "U"
-    R = "R"
-    W = "W"
-    M = "M"
-
-
-UNARY = frozenset({Op.NOT, Op.X, Op.F, Op.G})
-NARY = frozenset({Op.AND, Op.OR})
-BINARY = frozenset({Op.IMPLIES, Op.EQUIV, Op.XOR, Op.U, Op.R, Op.W, Op.M})
-TEMPORAL = frozenset({Op.X, Op.F, Op.G, Op.U, Op.R, Op.W, Op.M})
+__all__ = [
+    "BINARY",
+    "FALSE",
+    "NARY",
+    "TEMPORAL",
+    "TRUE",
+    "UNARY",
+    "And",
+    "Equiv",
+    "F",
+    "Formula",
+    "G",
+    "Implies",
+    "M",
+    "Not",
+    "Op",
+    "Or",
+    "R",
+    "U",
+    "W",
+    "X",
+    "Xor",
+    "ap",
+]
 
 
 class Formula:

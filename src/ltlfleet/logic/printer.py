@@ -13,8 +13,12 @@ or that spell a keyword (``"X"``, ``"true"``), are double-quoted.
 from __future__ import annotations
 
 import re
+from typing import TYPE_CHECKING
 
-from ltlfleet.logic.formula import Formula, Op
+from ltlfleet.logic.ops import Op
+
+if TYPE_CHECKING:
+    from ltlfleet.logic.formula import Formula
 
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _KEYWORDS = frozenset({"true", "false", "xor", "X", "F", "G", "U", "R", "V", "W", "M"})

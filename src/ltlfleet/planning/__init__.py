@@ -26,7 +26,13 @@ from ltlfleet.planning.product import (
     with_obstacles,
 )
 from ltlfleet.planning.replan import PlanTable, optimal_plan, plan_table, plan_value
-from ltlfleet.planning.robots import RobotPlan, compile_robot_tasks, plan_robots
+from ltlfleet.planning.robots import (
+    RobotPlan,
+    compile_robot_tasks,
+    compile_text,
+    plan_robots,
+    task_automaton,
+)
 from ltlfleet.planning.traps import avoid_regions
 
 __all__ = [
@@ -39,6 +45,7 @@ __all__ = [
     "compile_drivable",
     "compile_robot_tasks",
     "compile_task",
+    "compile_text",
     "drivable_system",
     "exclusive_regions",
     "explain_infeasible",
@@ -46,5 +53,6 @@ __all__ = [
     "plan_robots",
     "plan_table",
     "plan_value",
+    "task_automaton",
     "with_obstacles",
 ]

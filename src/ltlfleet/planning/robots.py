@@ -10,11 +10,14 @@ from dataclasses import dataclass
 
 from ltlfleet.automata import Buchi
 from ltlfleet.automata.translate import translate
+from ltlfleet.limits import DEFAULT_BUDGETS, Budgets
+from ltlfleet.logic import parse
 from ltlfleet.planning.drivable import compile_drivable
 from ltlfleet.planning.plan import Plan
 from ltlfleet.planning.product import Task, exclusive_regions
 from ltlfleet.planning.replan import optimal_plan
 from ltlfleet.world.scenario import Scenario
+from ltlfleet.world.transition_system import TransitionSystem
 
 
 @dataclass(frozen=True, slots=True)
@@ -31,6 +34,25 @@ class RobotPlan:
     def trap_regions(self) -> frozenset[int]:
         """Regions this robot must never enter from its start Büchi set."""
         return self.task.trap_regions(self.buchi)
+
+
+def task_automaton(ts: TransitionSystem, text: str, *, budgets: Budgets = DEFAULT_BUDGETS) -> Buchi:
+    """The Büchi automaton of a task given as text, read in the workspace of ``ts``.
+
+    Region names and labels are atoms even when they start with F, G or X; the region
+    names form one exclusive group (a robot is in one region at a time). Raises
+    LtlSyntaxError (with its column) for a malformed formula.
+    """
+    atoms = frozenset(a for label in ts.labels for a in label) | frozenset(ts.names)
+    return translate(parse(text, atoms=atoms), exclusive=[exclusive_regions(ts)], budgets=budgets)
+
+
+def compile_text(
+    ts: TransitionSystem, text: str, *, budgets: Budgets = DEFAULT_BUDGETS, what: str = ""
+) -> Task:
+    """A task given as text compiled on ``ts`` with its drivable moves (run-time changes)."""
+    return compile_drivable(ts, task_automaton(ts, text, budgets=budgets), budgets=budgets,
+                            what=what)  # fmt: skip
 
 
 def robot_automaton(scenario: Scenario, robot: int) -> Buchi:

@@ -33,11 +33,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from ltlfleet.automata.translate import translate
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError, LtlfleetError
-from ltlfleet.logic import parse
-from ltlfleet.planning import compile_drivable, optimal_plan
+from ltlfleet.planning import compile_robot_tasks, optimal_plan
 from ltlfleet.runtime.agent import TOPIC_PREFIX, Agent
 from ltlfleet.runtime.setup import RobotParts, robot_parts
 from ltlfleet.runtime.strategies import (
@@ -64,8 +62,7 @@ def prepare_agent(
 ) -> RobotParts:
     """Compile and plan one robot's task and build its strategy (as ``setup.prepare`` does)."""
     i = sc.robot_index(robot)
-    task = compile_drivable(sc.transition_system(), translate(parse(sc.robots[i].task)),
-                            budgets=sc.limits())  # fmt: skip
+    task = compile_robot_tasks(sc)[i]
     return robot_parts(sc, i, task, strategy=strategy, scenario_dir=scenario_dir, seed=seed)
 
 

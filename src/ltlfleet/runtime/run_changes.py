@@ -19,10 +19,8 @@ from collections.abc import Sequence
 from dataclasses import replace
 from typing import Any
 
-from ltlfleet.automata.translate import translate
 from ltlfleet.geometry import Pose
-from ltlfleet.logic import parse
-from ltlfleet.planning import Plan, Task, compile_drivable, optimal_plan
+from ltlfleet.planning import Plan, Task, compile_text, optimal_plan
 from ltlfleet.planning.product import with_obstacles
 from ltlfleet.runtime.agent import Agent
 from ltlfleet.runtime.strategies.mixed_initiative import MicMemory, MixedInitiative
@@ -35,7 +33,7 @@ __all__ = ["change_task", "compile_ltl", "install_plan", "set_blocked", "synced_
 def compile_ltl(ts: TransitionSystem, ltl: str) -> Task:
     """Parse, translate and compile ``ltl`` on ``ts`` (its drivable moves, as every task is);
     LtlSyntaxError (with its column)."""
-    return compile_drivable(ts, translate(parse(ltl)))
+    return compile_text(ts, ltl)
 
 
 def _fresh_memory(agent: Agent) -> Any:

@@ -19,14 +19,12 @@ from typing import Any
 
 import numpy as np
 
-from ltlfleet.automata.translate import translate
 from ltlfleet.control.shield import required_sensing_radius_m
 from ltlfleet.dynamics import UnicycleParams
 from ltlfleet.errors import ScenarioError
 from ltlfleet.geometry import Box, Point, Pose, Shape
 from ltlfleet.humans.walkers import GoalSeeking, PersonModel, RandomWalk, ScriptedWalk, WalkerSpec
-from ltlfleet.logic import parse
-from ltlfleet.planning import Plan, Task, compile_drivable, optimal_plan
+from ltlfleet.planning import Plan, Task, compile_robot_tasks, optimal_plan
 from ltlfleet.runtime.agent import TimedEvent
 from ltlfleet.runtime.runner import RunResult, run
 from ltlfleet.runtime.strategies import (
@@ -91,17 +89,6 @@ def person_model(spec: PersonSpec, ws: Workspace) -> PersonModel:
             start_s=m.start_s,
         )
     return PersonModel(spec.name, spec.radius_m, motion)
-
-
-def _compile(sc: Scenario, cache: dict[str, Task]) -> list[Task]:
-    ts = sc.transition_system()
-    tasks = []
-    for r in sc.robots:
-        if r.task not in cache:
-            cache[r.task] = compile_drivable(ts, translate(parse(r.task)), budgets=sc.limits(),
-                                             what=f"product of robot {r.name}")  # fmt: skip
-        tasks.append(cache[r.task])
-    return tasks
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -183,7 +170,7 @@ def prepare(
 ) -> Prepared:
     """Compile, plan and wire up a scenario (``strategy`` and ``seed`` override the scenario's)."""
     ws = sc.workspace_model()
-    tasks = _compile(sc, {})
+    tasks = compile_robot_tasks(sc)
     robots, contexts, plans, strategies, names = [], [], [], [], []
     sources: dict[int, HumanInputSource] = {}
     notes: list[TimedEvent] = []

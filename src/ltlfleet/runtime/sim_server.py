@@ -33,12 +33,10 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ltlfleet.automata.translate import translate
 from ltlfleet.dynamics import Command, UnicycleParams, saturate
 from ltlfleet.errors import FormatError, LtlfleetError
 from ltlfleet.geometry import Point, Pose
-from ltlfleet.logic import parse
-from ltlfleet.planning import Plan, Task, compile_drivable, optimal_plan
+from ltlfleet.planning import Plan, compile_robot_tasks, optimal_plan
 from ltlfleet.runtime.agent import TimedEvent
 from ltlfleet.runtime.metrics import MetricsAccumulator
 from ltlfleet.runtime.runner import RunResult, Trace
@@ -71,16 +69,12 @@ class WorldSide:
 def world_model(sc: Scenario, *, strategy: str | None = None) -> WorldSide:
     """Compile the tasks and build the world model, without building any strategy."""
     ws = sc.workspace_model()
-    ts = sc.transition_system()
-    cache: dict[str, Task] = {}
+    tasks = compile_robot_tasks(sc)
     robots, plans, names = [], [], []
     name = strategy or sc.strategy
     humans = {h.robot for h in sc.human_inputs}
     for i, spec in enumerate(sc.robots):
-        if spec.task not in cache:
-            cache[spec.task] = compile_drivable(ts, translate(parse(spec.task)),
-                                                budgets=sc.limits())  # fmt: skip
-        task = cache[spec.task]
+        task = tasks[i]
         start = Pose(spec.start.x_m, spec.start.y_m, spec.start.theta_rad)
         bounds = UnicycleParams(spec.v_max_mps, spec.w_max_radps, spec.a_max_mps2)
         robots.append(RobotModel(spec.name, start, bounds, spec.footprint_radius_m,

@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from ltlfleet.automata.translate import translate
-from ltlfleet.control.shield import ShieldInput, shield, shield_map
+from ltlfleet.control.shield.filter import ShieldInput, shield, shield_map
 from ltlfleet.dynamics import Command, UnicycleParams
 from ltlfleet.geometry import MovingDisc, Pose
 from ltlfleet.logic import parse

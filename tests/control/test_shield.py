@@ -18,7 +18,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ltlfleet.automata.translate import translate
-from ltlfleet.control.shield import (
+from ltlfleet.control.shield.checks import violations
+from ltlfleet.control.shield.filter import (
     ShieldInput,
     ShieldMap,
     brake_command,
@@ -26,8 +27,7 @@ from ltlfleet.control.shield import (
     shield,
     shield_map,
 )
-from ltlfleet.control.shield_checks import violations
-from ltlfleet.control.shield_rollout import rollouts
+from ltlfleet.control.shield.rollout import rollouts
 from ltlfleet.dynamics import Command, UnicycleParams, limit_acceleration, step_unicycle
 from ltlfleet.geometry import Box, MovingDisc, Point, Pose, distance_point_shape
 from ltlfleet.geometry.arrays import shape_set

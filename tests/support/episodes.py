@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ltlfleet.control.shield import required_sensing_radius_m
+from ltlfleet.control.shield.filter import required_sensing_radius_m
 from ltlfleet.dynamics import UnicycleParams
 from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.runtime.setup import prepare

@@ -46,7 +46,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ltlfleet.control.nominal import PlanProgress, advance_progress, start_progress
-from ltlfleet.control.shield import ShieldInput, ShieldMap, ShieldResult, shield, shield_map
+from ltlfleet.control.shield.filter import ShieldInput, ShieldMap, ShieldResult, shield, shield_map
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import MovingDisc, Pose

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ltlfleet.control.shield import required_sensing_radius_m
+from ltlfleet.control.shield.filter import required_sensing_radius_m
 from ltlfleet.dynamics import UnicycleParams
 from ltlfleet.errors import ScenarioError
 from ltlfleet.geometry import Box, Point, Pose, Shape

@@ -3,7 +3,7 @@
 :func:`first_violation` checks one command exactly, in plain Python on the
 simulator's own step function (the common case: the strategy's command passes);
 :func:`violations` takes the rollouts of C candidate commands (see
-:func:`ltlfleet.control.shield_rollout.rollouts`) and returns, per candidate, the
+:func:`ltlfleet.control.shield.rollout.rollouts`) and returns, per candidate, the
 first rule its rollout breaks (0 when admissible): 1 static obstacle, 2 workspace
 boundary, 3 trap region, 4 at fault against a body. Rule 3 is checked here against
 the trap-rule regions of the current Büchi set; :func:`trap_entry` re-checks a chosen

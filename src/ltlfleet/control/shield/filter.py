@@ -45,8 +45,8 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 import numpy.typing as npt
 
-from ltlfleet.control.shield_checks import first_violation, rollout_rows, violations
-from ltlfleet.control.shield_rollout import arcs, rollouts
+from ltlfleet.control.shield.checks import first_violation, rollout_rows, violations
+from ltlfleet.control.shield.rollout import arcs, rollouts
 from ltlfleet.dynamics import (
     Command,
     UnicycleParams,

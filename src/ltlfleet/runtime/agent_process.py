@@ -29,14 +29,15 @@ silence.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError, LtlfleetError
 from ltlfleet.planning import compile_robot_tasks, optimal_plan
-from ltlfleet.runtime.agent import TOPIC_PREFIX, Agent
+from ltlfleet.runtime.agent import TOPIC_PREFIX, Agent, AgentStep
 from ltlfleet.runtime.setup import RobotParts, robot_parts
 from ltlfleet.runtime.strategies import (
     Event,
@@ -44,7 +45,7 @@ from ltlfleet.runtime.strategies import (
 )
 from ltlfleet.sim.sensing import Detections
 from ltlfleet.transport import codec
-from ltlfleet.transport.bus import LivelinessBus, wait_for_sample
+from ltlfleet.transport.bus import LivelinessBus, Sample, Subscription, wait_for_sample
 from ltlfleet.transport.ticked import TickedBus
 from ltlfleet.transport.wire import CommandMsg, SimStatus, Topics, WorldView
 from ltlfleet.world.scenario import Scenario
@@ -101,6 +102,102 @@ def _resume(agent: Agent, view: WorldView, gamma: float) -> list[Event]:
                             f"{agent.ctx.workspace.names[view.region]}")]  # fmt: skip
 
 
+@contextmanager
+def _present(
+    bus: LivelinessBus, key: str, ticked: TickedBus, *inboxes: Subscription
+) -> Iterator[None]:
+    """The agent's liveliness token ``key`` while the block runs, declared once every
+    inbox exists (the simulator counts on an agent it sees hearing it); the token is
+    withdrawn and the inboxes closed however the block ends."""
+    token = bus.declare_token(key)
+    try:
+        yield
+    finally:
+        token.undeclare()
+        ticked.close_subscriptions()
+        for inbox in inboxes:
+            inbox.close()
+
+
+def _read_status(status: Subscription, last_heard: float) -> tuple[float, bool]:
+    """Drain the simulator's status topic: when it was last heard from, and whether the
+    run is done."""
+    for s in status.drain():
+        try:
+            st = codec.decode_as(s.payload, SimStatus)
+        except LtlfleetError:
+            continue
+        last_heard = time.monotonic()
+        if st.state == "done":
+            return last_heard, True
+    return last_heard, False
+
+
+def _why_silent(
+    bus: LivelinessBus, tp: Topics, last_heard: float, timeout_s: float, ticks: int,
+    seen_sim: bool,
+) -> tuple[str | None, bool]:
+    """No view came: the reason to stop (None: keep waiting), and whether the simulator's
+    token has been seen (asked only after a second of silence in a run under way)."""
+    silent_s = time.monotonic() - last_heard
+    if silent_s > timeout_s:
+        return "simulator silent", seen_sim
+    if silent_s > 1.0 and ticks > 0:
+        sim_up = bool(bus.alive(tp.sim_alive))
+        if seen_sim and not sim_up:
+            return "simulator gone", seen_sim
+        return None, seen_sim or sim_up
+    return None, seen_sim
+
+
+def _newest_view(batch: list[Sample], last_tick: int) -> tuple[WorldView | None, int]:
+    """The newest view after ``last_tick`` in ``batch`` (None: none), and how many it skips.
+
+    Samples that do not decode are dropped; a delayed older view is skipped, and so is
+    every fresh view but the newest.
+    """
+    decoded: list[WorldView] = []
+    for s in batch:
+        try:
+            decoded.append(codec.decode_as(s.payload, WorldView))
+        except LtlfleetError:
+            continue
+    fresh = [v for v in decoded if v.tick > last_tick]
+    skipped = len(decoded) - min(1, len(fresh))
+    if not fresh:
+        return None, skipped
+    return max(fresh, key=lambda v: v.tick), skipped
+
+
+def _step(agent: Agent, p: RobotParts, ticked: TickedBus, view: WorldView) -> AgentStep:
+    """Steps 2 and 4: align with the simulator, drain the inbox, decide on ``view``."""
+    _sync(agent, view)
+    agent.receive()
+    ticked.counting = True
+    human = None
+    if p.human is not None:
+        hv = HumanView(view.time_s, view.pose, view.everyone_people,
+                       view.everyone_robots, p.ctx.task.trap_regions(agent.buchi))
+        human = p.human.poll(hv)
+    return agent.step(view.time_s, view.pose, Detections(view.robots, view.people), human)
+
+
+def _reply(
+    robot: str, incarnation: int, view: WorldView, agent: Agent, out: AgentStep,
+    pending: list[Event], ticked: TickedBus, injected_drops: Callable[[], int] | None,
+) -> CommandMsg:
+    """Step 4's answer to ``view``: the command (a stop if the simulator halted the robot),
+    the events since the last reply, and this incarnation's running totals."""
+    events = tuple(pending) + tuple(Event(e.kind, e.detail) for e in out.events)
+    cmd = out.command if not view.halted else Command()
+    return CommandMsg(
+        robot, view.tick, cmd, events, out.human_driven, incarnation, time.time(),
+        agent.laps, agent.replans, time.process_time(),
+        injected_drops() if injected_drops is not None else 0, ticked.take_sent(),
+        ticked.late,
+    )  # fmt: skip
+
+
 def run_agent(
     sc: Scenario,
     robot: str,
@@ -133,48 +230,30 @@ def run_agent(
     # watch the simulator's token from the start: Zenoh's first liveliness answer is a
     # query that a loaded machine can time out, and "not seen" must not read as "gone"
     seen_sim = bool(bus.alive(tp.sim_alive))
-    token = bus.declare_token(tp.agent_alive(robot))
     ticks = skipped = 0
     resumed: int | None = None
     last_heard = time.monotonic()
     pending: list[Event] = [Event("hold", n) for n in p.notes]
-    try:
+    with _present(bus, tp.agent_alive(robot), ticked, views, status):
         while True:
             if not wait_for_sample(views, 0.05):
                 time.sleep(0.0005)
-            for s in status.drain():
-                try:
-                    st = codec.decode_as(s.payload, SimStatus)
-                except LtlfleetError:
-                    continue
-                last_heard = time.monotonic()
-                if st.state == "done":
-                    return AgentSummary(robot, ticks, skipped, resumed, "done")
+            last_heard, done = _read_status(status, last_heard)
+            if done:
+                return AgentSummary(robot, ticks, skipped, resumed, "done")
             batch = views.drain()
             if not batch:
-                silent = time.monotonic() - last_heard
-                if silent > sim_timeout_s:
-                    return AgentSummary(robot, ticks, skipped, resumed, "simulator silent")
-                if silent > 1.0 and ticks > 0:
-                    sim_up = bool(bus.alive(tp.sim_alive))
-                    if seen_sim and not sim_up:
-                        return AgentSummary(robot, ticks, skipped, resumed, "simulator gone")
-                    seen_sim = seen_sim or sim_up
+                why, seen_sim = _why_silent(bus, tp, last_heard, sim_timeout_s, ticks, seen_sim)
+                if why is not None:
+                    return AgentSummary(robot, ticks, skipped, resumed, why)
                 continue
             last_heard = time.monotonic()
             if not seen_sim:  # cheap after the first call: the watch's current set
                 seen_sim = bool(bus.alive(tp.sim_alive))
-            decoded: list[WorldView] = []
-            for s in batch:
-                try:
-                    decoded.append(codec.decode_as(s.payload, WorldView))
-                except LtlfleetError:
-                    continue
-            fresh = [v for v in decoded if v.tick > last_tick]  # a delayed old view: skip
-            skipped += len(decoded) - min(1, len(fresh))
-            if not fresh:
+            view, passed = _newest_view(batch, last_tick)
+            skipped += passed
+            if view is None:
                 continue
-            view = max(fresh, key=lambda v: v.tick)
             last_tick = view.tick
             ticked.begin(view)
             if agent is None:
@@ -185,28 +264,8 @@ def run_agent(
             else:
                 budget = broadcast_wait_fraction * view.reply_within_s
                 ticked.await_announced(view, last_heard + budget)
-            _sync(agent, view)
-            agent.receive()
-            ticked.counting = True
-            human = None
-            if p.human is not None:
-                hv = HumanView(view.time_s, view.pose, view.everyone_people,
-                               view.everyone_robots, p.ctx.task.trap_regions(agent.buchi))
-                human = p.human.poll(hv)
-            out = agent.step(view.time_s, view.pose, Detections(view.robots, view.people), human)
-            events = tuple(pending) + tuple(Event(e.kind, e.detail) for e in out.events)
+            out = _step(agent, p, ticked, view)
+            msg = _reply(robot, incarnation, view, agent, out, pending, ticked, injected_drops)
             pending = []
-            cmd = out.command if not view.halted else Command()
-            msg = CommandMsg(
-                robot, view.tick, cmd, events, out.human_driven, incarnation, time.time(),
-                agent.laps, agent.replans, time.process_time(),
-                injected_drops() if injected_drops is not None else 0, ticked.take_sent(),
-                ticked.late,
-            )  # fmt: skip
             bus.publish(tp.command(robot), codec.encode(msg))
             ticks += 1
-    finally:
-        token.undeclare()
-        ticked.close_subscriptions()
-        views.close()
-        status.close()

@@ -182,17 +182,32 @@ def build_ocp(prm: MpcParams, bounds: UnicycleParams, lay: OcpLayout, solver: st
         if k == n:
             e = xs[n][0:2] - target
             cost = cost + prm.q_terminal * ca.sumsqr(e)
-            o = lay.off_terminal
-            relax = BIG_M * (1.0 - p[o + 3 * lay.max_planes])
-            for ax, ay, b in _planes(p, o, lay.max_planes):
-                rows.append(ax * xs[n][0] + ay * xs[n][1] - b - relax)
-                lo.append(-ca.inf)
-                hi.append(0.0)
+            terminal = _terminal_rows(xs[n], p, lay)
+            rows += terminal
+            lo += [-ca.inf] * len(terminal)
+            hi += [0.0] * len(terminal)
         g += rows
         lbg += lo
         ubg += hi
         ng.append(sum(int(r.shape[0]) for r in rows))
     nlp = {"x": ca.vertcat(*w), "f": cost, "g": ca.vertcat(*g), "p": p}
+    fn = ca.nlpsol(f"mpc_{solver}", solver, nlp, _solver_options(prm, solver, n, ng))
+    return CasadiOcp(solver, fn, np.asarray(lbg), np.asarray(ubg), int(nlp["x"].shape[0]))
+
+
+def _terminal_rows(xn: Scalar, p: Scalar, lay: OcpLayout) -> list[Scalar]:
+    """The terminal set of eq. (3): ``a . x_N <= b`` for every half-plane (rows ``<= 0``).
+
+    With the terminal flag (the parameter after the planes) at 0, :data:`BIG_M` relaxes
+    every row: no terminal constraint.
+    """
+    o = lay.off_terminal
+    relax = BIG_M * (1.0 - p[o + 3 * lay.max_planes])
+    return [ax * xn[0] + ay * xn[1] - b - relax for ax, ay, b in _planes(p, o, lay.max_planes)]
+
+
+def _solver_options(prm: MpcParams, solver: str, n: int, ng: list[int]) -> dict[str, Any]:
+    """``nlpsol`` options: fatrop with the stage structure (``ng`` rows per stage), or ipopt."""
     opts: dict[str, Any] = {"print_time": False, "verbose": False}
     if prm.jit:
         # Opt-in: compile the NLP callbacks to C (needs a C compiler; takes seconds). CasADi
@@ -213,8 +228,7 @@ def build_ocp(prm: MpcParams, bounds: UnicycleParams, lay: OcpLayout, solver: st
         }})
     else:
         raise ValueError(f"unknown solver {solver!r}")
-    fn = ca.nlpsol(f"mpc_{solver}", solver, nlp, opts)
-    return CasadiOcp(solver, fn, np.asarray(lbg), np.asarray(ubg), int(nlp["x"].shape[0]))
+    return opts
 
 
 def solve_ocp(ocp: CasadiOcp, params: NDArray[np.float64], w0: NDArray[np.float64]) -> RawSolution:

@@ -11,7 +11,10 @@ Every tick the robot (section III-A of the paper):
 3. orders each conflict with :mod:`ltlfleet.coordination.priority` (smaller remaining
    plan cost D first, ties by name; both sides compare the messages they exchanged, so
    they agree), and adds the sensed people in its way (:mod:`ltlfleet.coordination.people`:
-   they outrank every robot). With no higher-priority conflict it keeps its plan;
+   they outrank every robot). With no higher-priority conflict it keeps its plan.
+   Steps 1--3 (what the robot says and hears) are
+   :mod:`~ltlfleet.runtime.strategies.local_comm_exchange`; this module chooses the
+   priority data it sends (below) and what to do about the conflicts;
 4. otherwise it yields: the conflict regions (the regions its trajectory shares with
    higher-priority neighbours' trajectories) are O_conf, Algorithm 1
    (:func:`~ltlfleet.control.tree.sampling.grow_local_tree`) grows a tree to a leaf
@@ -48,23 +51,20 @@ import numpy as np
 from ltlfleet.control.nominal import PlanProgress, nominal_command, start_progress
 from ltlfleet.control.tree.sampling import LocalTreeResult, TreeContext, grow_local_tree
 from ltlfleet.control.tree.steering import end_pose
-from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts, outranks
+from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts
 from ltlfleet.coordination.motion import detour_point, safety_stop, upcoming_regions, wall_stop
-from ltlfleet.coordination.people import person_conflicts
 from ltlfleet.coordination.progress import remaining_plan_cost_m
-from ltlfleet.coordination.trajectory import clip_to_disc, path_regions
 from ltlfleet.dynamics import Command
-from ltlfleet.errors import FormatError, InfeasibleTaskError
+from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import MovingDisc, Point, Pose
 from ltlfleet.planning import Plan, optimal_plan
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation, Outgoing
+from ltlfleet.runtime.strategies import local_comm_exchange as exchange
+from ltlfleet.runtime.strategies.local_comm_exchange import CHANNEL
 from ltlfleet.runtime.strategies.nominal import lost_event, task_lost
 from ltlfleet.transport import codec
 
 __all__ = ["CHANNEL", "BranchStep", "LocalCommMemory", "LocalCommStrategy", "make"]
-
-CHANNEL = "local_traj"
-codec.register(LocalTrajectory)
 
 _STOP = Command()
 _AHEAD = 6  # plan regions looked at when building the local trajectory
@@ -72,7 +72,6 @@ _OFF_BRANCH_M = 0.05  # abandon a branch when this far from where replay puts us
 _PAUSE_LIMIT_S = 3.0  # abandon a branch whose replay the safety stop paused this long
 _VIA_MARGIN_M = 0.03  # extra clearance asked of the straight line from a leaf to the plan
 _VIA_REACHED_M = 0.1  # the region-centre detour counts as done within this
-PERSON_HORIZON_S = 4.0  # a sensed person's path is predicted this far (at most)
 
 
 @dataclass(frozen=True, slots=True)
@@ -129,22 +128,16 @@ class LocalCommStrategy:
         self, ctx: AgentContext, obs: Observation, path: list[Point], mem: LocalCommMemory,
         mode: Literal["plan", "local", "hold"], progress: PlanProgress | None = None,
     ) -> LocalTrajectory:
-        """The broadcast; ``progress`` is the plan being installed this tick, if any."""
-        here = obs.pose.point
-        pts = clip_to_disc(
-            [here, *path], here, ctx.sensing_radius_m, ctx.local_comm.trajectory_step_m
-        )
-        regions = path_regions(ctx.workspace, pts)  # non-empty: decide() checked obs.region
-        names = tuple(ctx.workspace.regions[r].name for r in regions)
+        """The broadcast with its priority data; ``progress`` is the plan being installed
+        this tick, if any. decide() checked ``obs.region``."""
         pot = (  # the priority quantity: it falls with every region entered along the plan
             remaining_plan_cost_m(progress or obs.progress, ctx.ts)
             if obs.region is not None and not mem.lost else math.inf
         )
         defer = tuple(sorted(mem.defer_to)) if obs.time_s < mem.defer_until_s else ()
-        return LocalTrajectory(
-            ctx.name, obs.time_s, mem.seq, tuple((p.x_m, p.y_m) for p in pts), names, pot, mode,
-            defer, mem.waited_s,
-        )
+        return exchange.local_trajectory(ctx, obs, path, seq=mem.seq, mode=mode,
+                                         potential_m=pot, yields_to=defer,
+                                         waited_s=mem.waited_s)
 
     def _plan_path(self, ctx: AgentContext, progress: PlanProgress) -> list[Point]:
         return [ctx.centres[r] for r in upcoming_regions(progress, _AHEAD)]
@@ -153,41 +146,13 @@ class LocalCommStrategy:
         return [end_pose(s.start, s.command.v_mps, s.command.w_radps, tau_s).point
                 for s in mem.branch[k:]]
 
-    @staticmethod
-    def _people(ctx: AgentContext, obs: Observation, me: LocalTrajectory) -> list[Conflict]:
-        """Sensed people in the way of ``me`` (coordination.people): they outrank me."""
-        people = [(d.name, MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps,
-                                      d.vy_mps)) for d in obs.people]
-        if not people:
-            return []
-        lc = ctx.local_comm
-        return list(person_conflicts(
-            ctx.workspace, me, people, sensing_radius_m=ctx.sensing_radius_m,
-            step_m=lc.trajectory_step_m, horizon_s=PERSON_HORIZON_S,
-            near_m=ctx.footprint_radius_m + lc.stop_distance_m + lc.safe_radius_m,
-        ))
-
-    @staticmethod
-    def _received(obs: Observation) -> list[LocalTrajectory]:
-        out = []
-        for m in obs.messages:
-            if m.channel != CHANNEL:
-                continue
-            try:
-                msg = codec.decode(m.payload)
-            except FormatError:
-                continue
-            if isinstance(msg, LocalTrajectory) and msg.robot == m.sender:
-                out.append(msg)
-        return out
-
     # ------------------------------------------------------------------ decide
 
     def decide(
         self, ctx: AgentContext, obs: Observation, memory: LocalCommMemory
     ) -> Decision[LocalCommMemory]:
         mem = replace(memory, seq=memory.seq + 1)
-        received = self._received(obs)
+        received = exchange.received(obs)
         if obs.region is None:  # off the map: stop, stay silent
             return Decision(_STOP, mem)
         if task_lost(ctx, obs):  # a trap state: nothing to replan for
@@ -202,20 +167,6 @@ class LocalCommStrategy:
         if mem.mode == "hold":
             return self._hold(ctx, obs, mem, received)
         return self._follow_plan(ctx, obs, mem, received, obs.progress, None, ())
-
-    def _higher(
-        self, ctx: AgentContext, me: LocalTrajectory, mem: LocalCommMemory,
-        received: list[LocalTrajectory],
-    ) -> list[Conflict]:
-        """Conflicts with neighbours that outrank me (judged on the last exchanged data)."""
-        last = mem.last_sent
-        judge = me if last is None else replace(
-            me, potential_m=last.potential_m, yields_to=last.yields_to, waited_s=last.waited_s
-        )
-        return [
-            c for c in detect_conflicts(me, received, ctx.sensing_radius_m)
-            if outranks(c.message, judge)
-        ]
 
     def _follow_plan(
         self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory,
@@ -239,7 +190,8 @@ class LocalCommStrategy:
             mem = replace(mem, via=None)
         path = ([mem.via] if mem.via is not None else []) + self._plan_path(ctx, progress)
         me = self._trajectory(ctx, obs, path, mem, "plan")
-        higher = [*self._higher(ctx, me, mem, received), *self._people(ctx, obs, me)]
+        higher = [*exchange.outranking(ctx, me, mem.last_sent, received),
+                  *exchange.people_in_the_way(ctx, obs, me)]
         if higher:
             return self._yield(ctx, obs, mem, higher, events)
         mem = replace(mem, mode="plan", yielding_to=frozenset(), waiting=False)
@@ -375,7 +327,7 @@ class LocalCommStrategy:
         region = obs.region
         assert region is not None
         me = self._trajectory(ctx, obs, [], mem, "hold")
-        higher = self._higher(ctx, me, mem, received)
+        higher = exchange.outranking(ctx, me, mem.last_sent, received)
         if higher and obs.time_s >= mem.hold_until_s:
             return self._yield(ctx, obs, mem, higher, ())
         if obs.time_s < mem.hold_until_s:
@@ -385,7 +337,7 @@ class LocalCommStrategy:
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         progress = start_progress(plan, region)
         cand = self._trajectory(ctx, obs, self._plan_path(ctx, progress), mem, "plan")
-        if mem.waiting and self._higher(ctx, cand, mem, received):
+        if mem.waiting and exchange.outranking(ctx, cand, mem.last_sent, received):
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         mem = replace(mem, mode="plan", waiting=False)
         return self._follow_plan(ctx, obs, mem, received, progress, plan, ())

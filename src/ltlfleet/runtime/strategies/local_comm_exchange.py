@@ -1,0 +1,108 @@
+"""What a ``local-comm`` robot says and hears: its trajectory, its neighbours', who outranks it.
+
+Steps 1--3 of section III-A of the paper, for :mod:`ltlfleet.runtime.strategies.local_comm`
+(which decides what to do about them and keeps the memory):
+
+1. :func:`local_trajectory` is the broadcast p_i([t, t + Delta_i]): the path the robot
+   means to follow, from its position, clipped where it first leaves B(p_i, R_i), with
+   the regions it passes through and the priority data the strategy supplies;
+   it goes out on :data:`CHANNEL` (:class:`~ltlfleet.coordination.LocalTrajectory`,
+   through the runtime codec);
+2. :func:`received` decodes what the neighbours N_i(t) sent (the agent delivers only
+   messages of robots it senses); a payload that does not decode, or that claims another
+   sender, is dropped;
+3. :func:`outranking` keeps the conflicts (common regions of two trajectories) with
+   neighbours that come first by :mod:`ltlfleet.coordination.priority`, judged on the
+   priority data of the message last sent (both sides compare what they exchanged, so they
+   agree); :func:`people_in_the_way` adds the sensed people whose predicted path meets the
+   trajectory (:mod:`ltlfleet.coordination.people`: they outrank every robot).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Literal
+
+from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts, outranks
+from ltlfleet.coordination.people import person_conflicts
+from ltlfleet.coordination.trajectory import clip_to_disc, path_regions
+from ltlfleet.errors import FormatError
+from ltlfleet.geometry import MovingDisc, Point
+from ltlfleet.runtime.strategies import AgentContext, Observation
+from ltlfleet.transport import codec
+
+__all__ = [
+    "CHANNEL",
+    "PERSON_HORIZON_S",
+    "local_trajectory",
+    "outranking",
+    "people_in_the_way",
+    "received",
+]
+
+CHANNEL = "local_traj"
+codec.register(LocalTrajectory)
+
+PERSON_HORIZON_S = 4.0  # a sensed person's path is predicted this far (at most)
+
+
+def local_trajectory(
+    ctx: AgentContext, obs: Observation, path: list[Point], *, seq: int,
+    mode: Literal["plan", "local", "hold"], potential_m: float, yields_to: tuple[str, ...],
+    waited_s: float,
+) -> LocalTrajectory:
+    """The broadcast along ``path`` from the robot's position (``obs.region`` is not None)."""
+    here = obs.pose.point
+    pts = clip_to_disc(
+        [here, *path], here, ctx.sensing_radius_m, ctx.local_comm.trajectory_step_m
+    )
+    regions = path_regions(ctx.workspace, pts)  # non-empty: the robot is in a region
+    names = tuple(ctx.workspace.regions[r].name for r in regions)
+    return LocalTrajectory(
+        ctx.name, obs.time_s, seq, tuple((p.x_m, p.y_m) for p in pts), names, potential_m,
+        mode, yields_to, waited_s,
+    )
+
+
+def received(obs: Observation) -> list[LocalTrajectory]:
+    """The neighbours' trajectories among this tick's messages."""
+    out = []
+    for m in obs.messages:
+        if m.channel != CHANNEL:
+            continue
+        try:
+            msg = codec.decode(m.payload)
+        except FormatError:
+            continue
+        if isinstance(msg, LocalTrajectory) and msg.robot == m.sender:
+            out.append(msg)
+    return out
+
+
+def outranking(
+    ctx: AgentContext, me: LocalTrajectory, last_sent: LocalTrajectory | None,
+    heard: list[LocalTrajectory],
+) -> list[Conflict]:
+    """Conflicts of ``me`` with neighbours that outrank me (judged on the last exchanged data)."""
+    judge = me if last_sent is None else replace(
+        me, potential_m=last_sent.potential_m, yields_to=last_sent.yields_to,
+        waited_s=last_sent.waited_s,
+    )
+    return [
+        c for c in detect_conflicts(me, heard, ctx.sensing_radius_m)
+        if outranks(c.message, judge)
+    ]
+
+
+def people_in_the_way(ctx: AgentContext, obs: Observation, me: LocalTrajectory) -> list[Conflict]:
+    """Sensed people in the way of ``me`` (coordination.people): they outrank me."""
+    people = [(d.name, MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps,
+                                  d.vy_mps)) for d in obs.people]
+    if not people:
+        return []
+    lc = ctx.local_comm
+    return list(person_conflicts(
+        ctx.workspace, me, people, sensing_radius_m=ctx.sensing_radius_m,
+        step_m=lc.trajectory_step_m, horizon_s=PERSON_HORIZON_S,
+        near_m=ctx.footprint_radius_m + lc.stop_distance_m + lc.safe_radius_m,
+    ))

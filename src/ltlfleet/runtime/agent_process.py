@@ -137,7 +137,7 @@ def run_agent(
     ticks = skipped = 0
     resumed: int | None = None
     last_heard = time.monotonic()
-    pending: list[Event] = [Event("hold", n) for n in p.notes]
+    pending: list[Event] = [Event("human_input_unavailable", n) for n in p.notes]
     try:
         while True:
             if not wait_for_sample(views, 0.05):

@@ -1,13 +1,9 @@
 """The in-process runner: every agent and the simulated world in one loop.
 
-One tick at time t_k:
-
-1. distances, contacts and sensing for all robots at once (:mod:`ltlfleet.sim.collisions`);
-   minimum distances, input maxima and collision onsets go into the metrics;
-2. every agent drains its inbox, then every agent steps on its own detections (and
-   the human command, if a human input source drives it);
-3. the world advances by dt under the commands (:func:`ltlfleet.sim.world.step_world`),
-   which tracks regions and Büchi sets and reports trap entries.
+The tick itself (geometry, metrics, trace, stepping the world) is the one loop of
+:mod:`ltlfleet.runtime.tick_loop`; this module's :class:`AgentSource` gives it the
+commands: every agent drains its inbox, then every agent steps on its own detections
+(and the human command, if a human input source drives it).
 
 Deterministic: agents, people and bus deliveries are processed in a fixed order, and
 all randomness comes from generators seeded from the run's seed, so the same inputs
@@ -17,68 +13,76 @@ give the same :class:`RunResult` (and report) byte for byte.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
-from typing import Any, TypeVar
+from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Point
 from ltlfleet.planning import Plan
 from ltlfleet.runtime.agent import Agent, TimedEvent
-from ltlfleet.runtime.metrics import CollisionTotals, MetricsAccumulator, RobotStats
 from ltlfleet.runtime.strategies import AgentContext, HumanInputSource, HumanView, Strategy
-from ltlfleet.runtime.tick_hook import TickHook, TickState
-from ltlfleet.sim.collisions import obstacle_field, step_geometry
-from ltlfleet.sim.sensing import detections_for_all
-from ltlfleet.sim.world import SimModel, WorldState, initial_world, step_world
+from ltlfleet.runtime.tick_hook import TickHook
+from ltlfleet.runtime.tick_loop import RunResult, SourceTotals, TickCommands, Trace, run_ticks
+from ltlfleet.sim.collisions import StepGeometry
+from ltlfleet.sim.sensing import Detections
+from ltlfleet.sim.world import SimModel, WorldState, initial_world
 from ltlfleet.transport.bus import Bus, InProcessBus
 
-__all__ = ["RunResult", "Trace", "run"]
-
-FloatArray = npt.NDArray[np.float64]
-BoolArray = npt.NDArray[np.bool_]
+__all__ = ["AgentSource", "RunResult", "Trace", "run"]
 
 
 @dataclass(frozen=True, slots=True, eq=False)
-class Trace:
-    """Everything that moved, per tick: ``robots[k, i] = (x, y, theta, v, w)``.
+class AgentSource:
+    """The in-process command source: the agents themselves, stepped in robot order."""
 
-    ``human_driven[k, i]`` marks ticks whose command a human shaped; ``people[k, p]``
-    is person p's position. Arrays are read-only.
-    """
+    agent_list: tuple[Agent, ...]
+    human_sources: Mapping[int, HumanInputSource]
 
-    times_s: FloatArray
-    robots: FloatArray
-    human_driven: BoolArray
-    people: FloatArray
+    @property
+    def agents(self) -> Sequence[Agent]:
+        return self.agent_list
 
+    @property
+    def accepts_changes(self) -> bool:
+        return True
 
-@dataclass(frozen=True, slots=True, eq=False)
-class RunResult:
-    """The outcome of a run: per-robot statistics, events, collisions and the trace."""
+    def _human_view(self, i: int, t: float, world: WorldState) -> HumanView:
+        agent = self.agent_list[i]
+        rxy, pxy = world.robot_xy(), world.person_xy()
+        return HumanView(
+            t,
+            world.robots[i].pose,
+            tuple(Point(float(x), float(y)) for x, y in pxy),
+            tuple(Point(float(x), float(y)) for j, (x, y) in enumerate(rxy) if j != i),
+            agent.ctx.task.trap_regions(agent.buchi),
+        )
 
-    model: SimModel
-    plans: tuple[Plan, ...]
-    final_plans: tuple[Plan, ...]
-    stats: tuple[RobotStats, ...]
-    events: tuple[TimedEvent, ...]
-    collisions: int
-    trace: Trace
-    duration_s: float
-    seed: int
-    strategies: tuple[str, ...]
-    final_world: WorldState
-    collision_totals: CollisionTotals = field(default_factory=CollisionTotals)
+    def commands(
+        self, k: int, t: float, model: SimModel, world: WorldState, geo: StepGeometry,
+        detections: Sequence[Detections],
+    ) -> TickCommands:  # fmt: skip
+        for agent in self.agent_list:
+            agent.receive()
+        commands: list[Command] = []
+        human: list[bool] = []
+        events: list[TimedEvent] = []
+        for i, agent in enumerate(self.agent_list):
+            src = self.human_sources.get(i)
+            human_cmd = None if src is None else src.poll(self._human_view(i, t, world))
+            out = agent.step(t, world.robots[i].pose, detections[i], human_cmd)
+            commands.append(out.command)
+            human.append(out.human_driven)
+            events += out.events
+        return TickCommands(tuple(commands), tuple(human), tuple(events))
 
+    def after_step(self, k: int) -> None:
+        return None
 
-_A = TypeVar("_A", bound=npt.NDArray[Any])
-
-
-def _frozen(a: _A) -> _A:
-    a.setflags(write=False)
-    return a
+    def totals(self) -> SourceTotals:
+        a = self.agent_list
+        return SourceTotals(tuple(x.laps for x in a), tuple(x.replans for x in a),
+                            tuple(x.plan for x in a))  # fmt: skip
 
 
 def run(
@@ -108,92 +112,19 @@ def run(
     rng = np.random.default_rng(seed)
     if person_rngs is None:
         person_rngs = [np.random.default_rng([seed, k]) for k in range(len(model.people))]
-    own_bus = bus is None
     the_bus: Bus = InProcessBus() if bus is None else bus
-    sources = dict(human_sources or {})
-    agents = [
+    agents = tuple(
         Agent(ctx, strat, the_bus, plan, rm.start)
         for ctx, strat, plan, rm in zip(contexts, strategies, plans, model.robots, strict=True)
-    ]
-    world = initial_world(model, rng)
-    steps = max(0, round(duration_s / model.dt_s))
-    obstacles = obstacle_field(model.workspace)
-    metrics = MetricsAccumulator(model, world)
-    p = len(model.people)
-    times = np.arange(steps + 1, dtype=np.float64) * model.dt_s
-    robots_tr = np.zeros((steps + 1, n, 5))
-    human_tr = np.zeros((steps + 1, n), dtype=bool)
-    people_tr = np.zeros((steps + 1, p, 2))
-    events: list[TimedEvent] = list(initial_events)
-    names = model.robot_names
-    pnames = model.person_names
-    sensing = np.array([r.sensing_radius_m for r in model.robots], dtype=np.float64)
-    for k in range(steps + 1):
-        t = float(times[k])
-        if before_tick is not None:
-            changed = before_tick(TickState(t, k, k == steps, model, world, agents, events))
-            if changed is not None:
-                model, world = changed
-                obstacles = obstacle_field(model.workspace)
-                metrics.retask(model)
-        rxy = world.robot_xy()
-        pxy = world.person_xy()
-        geo = step_geometry(rxy, model.robot_radii, pxy, model.person_radii, obstacles)
-        events += metrics.observe(t, geo, world)
-        robots_tr[k, :, 0:2] = rxy
-        robots_tr[k, :, 2] = [r.pose.theta_rad for r in world.robots]
-        if p:
-            people_tr[k] = pxy
-        if k == steps:
-            break
-        rdata = (names, rxy, world.robot_velocity(), model.robot_radii)
-        pdata = (pnames, pxy, world.person_velocity(), model.person_radii)
-        for agent in agents:
-            agent.receive()
-        dets = detections_for_all(sensing, geo.robot_dist, geo.person_dist, rdata, pdata)
-        commands: list[Command] = []
-        for i, agent in enumerate(agents):
-            det = dets[i]
-            pose = world.robots[i].pose
-            human = None
-            src = sources.get(i)
-            if src is not None:
-                view = HumanView(
-                    t,
-                    pose,
-                    tuple(Point(float(x), float(y)) for x, y in pxy),
-                    tuple(Point(float(x), float(y)) for j, (x, y) in enumerate(rxy) if j != i),
-                    agent.ctx.task.trap_regions(agent.buchi),
-                )
-                human = src.poll(view)
-            out = agent.step(t, pose, det, human)
-            commands.append(out.command)
-            if out.human_driven:
-                human_tr[k, i] = True
-            if out.events:
-                events += out.events
-        world, outcome = step_world(world, commands, model, rng, person_rngs)
-        robots_tr[k, :, 3] = [r.command.v_mps for r in world.robots]  # as applied (saturated)
-        robots_tr[k, :, 4] = [r.command.w_radps for r in world.robots]
-        events += metrics.after_step(world, outcome)
-        if on_tick is not None:
-            on_tick(float(times[k + 1]))
-    if own_bus:
-        the_bus.close()
-    events.sort(key=lambda e: e.time_s)  # stable: same-time events keep their order
-    stats = metrics.finish([a.laps for a in agents], [a.replans for a in agents], events)
-    trace = Trace(_frozen(times), _frozen(robots_tr), _frozen(human_tr), _frozen(people_tr))
-    return RunResult(
-        model=model,
-        plans=tuple(plans),
-        final_plans=tuple(a.plan for a in agents),
-        stats=stats,
-        events=tuple(events),
-        collisions=metrics.collisions,
-        trace=trace,
-        duration_s=steps * model.dt_s,
-        seed=seed,
-        strategies=tuple(strategy_names) or ("?",) * n,
-        final_world=world,
-        collision_totals=metrics.totals(),
     )
+    world = initial_world(model, rng)
+    try:
+        return run_ticks(
+            model, world, AgentSource(agents, dict(human_sources or {})),
+            steps=max(0, round(duration_s / model.dt_s)), rng=rng, person_rngs=person_rngs,
+            plans=plans, seed=seed, strategy_names=strategy_names,
+            initial_events=initial_events, before_tick=before_tick, on_tick=on_tick,
+        )  # fmt: skip
+    finally:
+        if bus is None:
+            the_bus.close()

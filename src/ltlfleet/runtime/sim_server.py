@@ -25,11 +25,10 @@ The result is the in-process runner's :class:`~ltlfleet.runtime.runner.RunResult
 
 from __future__ import annotations
 
-import statistics
 import time
-from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Any, Literal
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -37,14 +36,14 @@ from ltlfleet.dynamics import Command, UnicycleParams, saturate
 from ltlfleet.errors import FormatError, LtlfleetError
 from ltlfleet.geometry import Point, Pose
 from ltlfleet.planning import Plan, compile_robot_tasks, optimal_plan
-from ltlfleet.runtime.agent import TimedEvent
-from ltlfleet.runtime.metrics import MetricsAccumulator
-from ltlfleet.runtime.runner import RunResult, Trace
+from ltlfleet.runtime.agent import Agent, TimedEvent
 from ltlfleet.runtime.setup import person_model
-from ltlfleet.runtime.tick_hook import TickHook, TickState
-from ltlfleet.sim.collisions import obstacle_field, step_geometry
-from ltlfleet.sim.sensing import detections_from_distances
-from ltlfleet.sim.world import RobotModel, SimModel, initial_world, step_world
+from ltlfleet.runtime.tick_hook import TickHook
+from ltlfleet.runtime.tick_loop import RunResult, SourceTotals, TickCommands, run_ticks
+from ltlfleet.runtime.transport_stats import RobotTransport, TransportStats
+from ltlfleet.sim.collisions import StepGeometry
+from ltlfleet.sim.sensing import Detections
+from ltlfleet.sim.world import RobotModel, SimModel, WorldState, initial_world
 from ltlfleet.transport import codec
 from ltlfleet.transport.bus import LivelinessBus, wait_for_sample
 from ltlfleet.transport.wire import CommandMsg, SentCount, SimStatus, Topics, WorldView
@@ -88,88 +87,6 @@ def world_model(sc: Scenario, *, strategy: str | None = None) -> WorldSide:
     model = SimModel(ws, tuple(robots), people, sc.dt_s)
     human_idx = frozenset(i for i, r in enumerate(sc.robots) if r.name in humans)
     return WorldSide(model, tuple(plans), tuple(names), seeds, human_idx)
-
-
-@dataclass(slots=True)
-class RobotTransport:
-    """Per-robot message accounting of one run (see :class:`TransportStats`)."""
-
-    views_sent: int = 0
-    on_time: int = 0
-    late: int = 0
-    missing: int = 0
-    halted_ticks: int = 0
-    losses: int = 0
-    rejoins: int = 0
-    injected_drops: int = 0
-    late_broadcasts: dict[int, int] = field(default_factory=dict)  # incarnation -> total
-    cpu_s: float = 0.0
-    cpu_first_s: float | None = None
-    latency_s: list[float] = field(default_factory=list)
-    round_trip_s: list[float] = field(default_factory=list)
-
-    @property
-    def dropped(self) -> int:
-        """Commands that never arrived (missing ones that did not turn up late either)."""
-        return max(0, self.missing - self.late)
-
-    @property
-    def broadcasts_late(self) -> int:
-        """Neighbours' broadcasts this robot's agents did not hold in time (all incarnations)."""
-        return sum(self.late_broadcasts.values())
-
-
-def _quantiles(xs: list[float]) -> dict[str, float | None]:
-    if not xs:
-        return {"median": None, "p99": None}
-    arr = np.asarray(xs)
-    return {"median": float(statistics.median(xs)), "p99": float(np.quantile(arr, 0.99))}
-
-
-@dataclass(slots=True)
-class TransportStats:
-    """What happened to the messages of a distributed run, per robot and in total."""
-
-    robots: dict[str, RobotTransport]
-    ticks: int = 0
-    wall_s: float = 0.0
-    views_dropped_by_faults: int = 0
-    malformed: int = 0
-
-    def to_json(self) -> dict[str, Any]:
-        """The ``transport`` section of report.json (docs/distributed.md)."""
-        per = {}
-        for name, r in self.robots.items():
-            per[name] = {
-                "views_sent": r.views_sent,
-                "commands_on_time": r.on_time,
-                "commands_late": r.late,
-                "commands_dropped": r.dropped,
-                "ticks_without_command": r.missing,
-                "ticks_halted": r.halted_ticks,
-                "agent_losses": r.losses,
-                "agent_rejoins": r.rejoins,
-                "injected_drops_agent": r.injected_drops,
-                "broadcasts_late": r.broadcasts_late,
-                "agent_cpu_s": round(r.cpu_s, 6),
-                "agent_cpu_in_run_s": round(r.cpu_s - (r.cpu_first_s or r.cpu_s), 6),
-                "latency_s": _quantiles(r.latency_s),
-                "round_trip_s": _quantiles(r.round_trip_s),
-            }
-        all_lat = [x for r in self.robots.values() for x in r.latency_s]
-        all_rtt = [x for r in self.robots.values() for x in r.round_trip_s]
-        return {
-            "ticks": self.ticks,
-            "wall_s": round(self.wall_s, 6),
-            "late": sum(r.late for r in self.robots.values()),
-            "dropped": sum(r.dropped for r in self.robots.values()),
-            "broadcasts_late": sum(r.broadcasts_late for r in self.robots.values()),
-            "injected_drops_sim": self.views_dropped_by_faults,
-            "malformed": self.malformed,
-            "latency_s": _quantiles(all_lat),
-            "round_trip_s": _quantiles(all_rtt),
-            "robots": per,
-        }
 
 
 class SimServer:
@@ -231,9 +148,13 @@ class SimServer:
         self.bus.publish(self.topics.status, codec.encode(msg))
 
     def run(self) -> RunResult:
-        """Run the whole clock; returns the run's result (transport figures in ``stats``)."""
-        model, plans = self.side.model, self.side.plans
-        n, p = len(model.robots), len(model.people)
+        """Run the whole clock; returns the run's result (transport figures in ``stats``).
+
+        The tick itself is the in-process runner's (:func:`~ltlfleet.runtime.tick_loop.run_ticks`);
+        :class:`_BusSource` publishes the views and collects the commands. The agents do not
+        send their plans, so ``final_plans`` are the initial ones (replans are counted).
+        """
+        model = self.side.model
         rng = np.random.default_rng(self.seed)
         person_rngs = [
             np.random.default_rng(s if s is not None else [self.seed, k])
@@ -241,113 +162,70 @@ class SimServer:
         ]
         world = initial_world(model, rng)
         steps = max(0, round(self.duration_s / model.dt_s))
-        obstacles = obstacle_field(model.workspace)
-        metrics = MetricsAccumulator(model, world)
-        times = np.arange(steps + 1, dtype=np.float64) * model.dt_s
-        robots_tr = np.zeros((steps + 1, n, 5))
-        human_tr = np.zeros((steps + 1, n), dtype=bool)
-        people_tr = np.zeros((steps + 1, p, 2))
-        events: list[TimedEvent] = []
-        names, pnames = model.robot_names, model.person_names
-        laps: dict[str, dict[int, tuple[int, int]]] = {nm: {} for nm in names}
-        was_alive = set(self.alive_robots())
-        sent: dict[str, tuple[SentCount, ...]] = {}  # broadcasts of the last tick, per robot
-        t_wall0 = time.monotonic()
+        source = _BusSource(self, set(self.alive_robots()), time.monotonic())
         self._status("running", 0, 0.0)
-        for k in range(steps + 1):
-            t = float(times[k])
-            if self.before_tick is not None:
-                self.before_tick(TickState(t, k, k == steps, model, world, (), events))
-            rxy, pxy = world.robot_xy(), world.person_xy()
-            geo = step_geometry(rxy, model.robot_radii, pxy, model.person_radii, obstacles)
-            events += metrics.observe(t, geo, world)
-            robots_tr[k, :, 0:2] = rxy
-            robots_tr[k, :, 2] = [r.pose.theta_rad for r in world.robots]
-            if p:
-                people_tr[k] = pxy
-            if k == steps:
-                break
-            alive = set(self.alive_robots())
-            for nm in names:
-                if nm in was_alive and nm not in alive:
-                    self.stats.robots[nm].losses += 1
-                    events.append(TimedEvent(t, nm, "agent_lost", "robot halted"))
-                elif nm not in was_alive and nm in alive and k > 0:
-                    self.stats.robots[nm].rejoins += 1
-                    events.append(TimedEvent(t, nm, "agent_rejoined", "robot released"))
-            was_alive = alive
-            rdata = (names, rxy, world.robot_velocity(), model.robot_radii)
-            pdata = (pnames, pxy, world.person_velocity(), model.person_radii)
-            sent_at = time.time()
-            for i, nm in enumerate(names):
-                det = detections_from_distances(
-                    i, model.robots[i].sensing_radius_m, geo.robot_dist, geo.person_dist,
-                    rdata, pdata,
-                )  # fmt: skip
-                rs = world.robots[i]
-                human = i in self.side.human_robots
-                view = WorldView(
-                    nm, k, t, rs.pose, rs.command, rs.region, rs.buchi, det.robots, det.people,
-                    nm not in alive, self.params.tick_timeout_s,
-                    tuple(Point(float(x), float(y)) for x, y in pxy) if human else (),
-                    tuple(Point(float(x), float(y)) for j, (x, y) in enumerate(rxy) if j != i)
-                    if human else (),
-                    tuple(c for d in det.robots for c in sent.get(d.name, ())),
-                )  # fmt: skip
-                self.bus.publish(self.topics.view(nm), codec.encode(view))
-                self.stats.robots[nm].views_sent += 1
-            got = self._collect(k, alive, sent_at)
-            sent = {nm: msg.broadcasts for nm, msg in got.items()}
-            commands: list[Command] = []
-            for i, nm in enumerate(names):
-                rt = self.stats.robots[nm]
-                msg = got.get(nm)
-                if nm not in alive:
-                    rt.halted_ticks += 1
-                if msg is None:
-                    if nm in alive:
-                        rt.missing += 1
-                    commands.append(Command())
-                    continue
-                laps[nm][msg.incarnation] = (msg.laps, msg.replans)
-                rt.late_broadcasts[msg.incarnation] = msg.broadcasts_late
-                if rt.cpu_first_s is None:
-                    rt.cpu_first_s = msg.cpu_s
-                rt.cpu_s = msg.cpu_s if msg.cpu_s > rt.cpu_s else rt.cpu_s
-                cmd = saturate(msg.command, model.robots[i].bounds)
-                commands.append(cmd)
-                human_tr[k, i] = msg.human_driven
-                events += [TimedEvent(t, nm, e.kind, e.detail) for e in msg.events]
-            for i, cmd in enumerate(commands):
-                robots_tr[k, i, 3] = cmd.v_mps
-                robots_tr[k, i, 4] = cmd.w_radps
-            world, outcome = step_world(world, commands, model, rng, person_rngs)
-            events += metrics.after_step(world, outcome)
-            if self.params.real_time:
-                delay = t_wall0 + (k + 1) * model.dt_s - time.monotonic()
-                if delay > 0:
-                    time.sleep(delay)
-            if self.on_tick is not None:
-                self.on_tick(float(times[k + 1]))
+        result = run_ticks(
+            model, world, source, steps=steps, rng=rng, person_rngs=person_rngs,
+            plans=self.side.plans, seed=self.seed, strategy_names=self.side.strategy_names,
+            before_tick=self.before_tick, on_tick=self.on_tick,
+        )  # fmt: skip
         self._drain_late(steps)
         for _ in range(3):  # status is best effort: say it a few times
             self._status("done", steps, steps * model.dt_s)
         self.stats.ticks = steps
-        self.stats.wall_s = time.monotonic() - t_wall0
+        self.stats.wall_s = time.monotonic() - source.t_wall0
         if self._injected is not None:
             self.stats.views_dropped_by_faults = self._injected()
-        events.sort(key=lambda e: e.time_s)
-        lap_totals = [sum(v[0] for v in laps[nm].values()) for nm in names]
-        replan_totals = [sum(v[1] for v in laps[nm].values()) for nm in names]
-        stats = metrics.finish(lap_totals, replan_totals, events)
-        for a in (times, robots_tr, human_tr, people_tr):
-            a.setflags(write=False)
-        return RunResult(
-            model=model, plans=plans, final_plans=plans, stats=stats, events=tuple(events),
-            collisions=metrics.collisions, trace=Trace(times, robots_tr, human_tr, people_tr),
-            duration_s=steps * model.dt_s, seed=self.seed, strategies=self.side.strategy_names,
-            final_world=world, collision_totals=metrics.totals(),
-        )  # fmt: skip
+        return result
+
+    def _liveliness(
+        self, k: int, t: float, was_alive: set[str]
+    ) -> tuple[set[str], list[TimedEvent]]:
+        """Who is up now, and the losses and rejoins since the last tick (counted)."""
+        alive = set(self.alive_robots())
+        events = []
+        for nm in self.side.model.robot_names:
+            if nm in was_alive and nm not in alive:
+                self.stats.robots[nm].losses += 1
+                events.append(TimedEvent(t, nm, "agent_lost", "robot halted"))
+            elif nm not in was_alive and nm in alive and k > 0:
+                self.stats.robots[nm].rejoins += 1
+                events.append(TimedEvent(t, nm, "agent_rejoined", "robot released"))
+        return alive, events
+
+    def _publish_views(
+        self, k: int, t: float, world: WorldState, dets: Sequence[Detections], alive: set[str],
+        sent: dict[str, tuple[SentCount, ...]],
+    ) -> None:  # fmt: skip
+        rxy, pxy = world.robot_xy(), world.person_xy()
+        for i, nm in enumerate(self.side.model.robot_names):
+            det, rs = dets[i], world.robots[i]
+            human = i in self.side.human_robots
+            view = WorldView(
+                nm, k, t, rs.pose, rs.command, rs.region, rs.buchi, det.robots, det.people,
+                nm not in alive, self.params.tick_timeout_s,
+                tuple(Point(float(x), float(y)) for x, y in pxy) if human else (),
+                tuple(Point(float(x), float(y)) for j, (x, y) in enumerate(rxy) if j != i)
+                if human else (),
+                tuple(c for d in det.robots for c in sent.get(d.name, ())),
+            )  # fmt: skip
+            self.bus.publish(self.topics.view(nm), codec.encode(view))
+            self.stats.robots[nm].views_sent += 1
+
+    def _apply(self, i: int, nm: str, msg: CommandMsg | None, alive: set[str]) -> Command:
+        """Count one robot's reply of this tick; the command to apply (zero if none)."""
+        rt = self.stats.robots[nm]
+        if nm not in alive:
+            rt.halted_ticks += 1
+        if msg is None:
+            if nm in alive:
+                rt.missing += 1
+            return Command()
+        rt.late_broadcasts[msg.incarnation] = msg.broadcasts_late
+        if rt.cpu_first_s is None:
+            rt.cpu_first_s = msg.cpu_s
+        rt.cpu_s = msg.cpu_s if msg.cpu_s > rt.cpu_s else rt.cpu_s
+        return saturate(msg.command, self.side.model.robots[i].bounds)
 
     def _collect(self, k: int, alive: set[str], sent_at: float) -> dict[str, CommandMsg]:
         """Commands of tick ``k`` that arrive before the deadline; count late ones."""
@@ -393,3 +271,59 @@ class SimServer:
     def close(self) -> None:
         self._cmds.close()
         self._token.undeclare()
+
+
+class _BusSource:
+    """The simulator server's command source: views out, commands back, over the bus."""
+
+    def __init__(self, server: SimServer, alive: set[str], t_wall0: float) -> None:
+        self.server = server
+        self.was_alive = alive
+        self.t_wall0 = t_wall0
+        self.sent: dict[str, tuple[SentCount, ...]] = {}  # last tick's broadcasts, per robot
+        self.laps: dict[str, dict[int, tuple[int, int]]] = {
+            nm: {} for nm in server.side.model.robot_names
+        }
+
+    @property
+    def agents(self) -> Sequence[Agent]:
+        return ()  # they run elsewhere
+
+    @property
+    def accepts_changes(self) -> bool:
+        return False  # a watcher only: the agents would not know of a change
+
+    def commands(
+        self, k: int, t: float, model: SimModel, world: WorldState, geo: StepGeometry,
+        detections: Sequence[Detections],
+    ) -> TickCommands:  # fmt: skip
+        srv = self.server
+        alive, events = srv._liveliness(k, t, self.was_alive)
+        self.was_alive = alive
+        sent_at = time.time()
+        srv._publish_views(k, t, world, detections, alive, self.sent)
+        got = srv._collect(k, alive, sent_at)
+        self.sent = {nm: msg.broadcasts for nm, msg in got.items()}
+        commands, human = [], []
+        for i, nm in enumerate(model.robot_names):
+            msg = got.get(nm)
+            commands.append(srv._apply(i, nm, msg, alive))
+            human.append(msg is not None and msg.human_driven)
+            if msg is not None:
+                self.laps[nm][msg.incarnation] = (msg.laps, msg.replans)
+                events += [TimedEvent(t, nm, e.kind, e.detail) for e in msg.events]
+        return TickCommands(tuple(commands), tuple(human), tuple(events))
+
+    def after_step(self, k: int) -> None:
+        if self.server.params.real_time:
+            delay = self.t_wall0 + (k + 1) * self.server.side.model.dt_s - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+
+    def totals(self) -> SourceTotals:
+        names = self.server.side.model.robot_names
+        return SourceTotals(
+            tuple(sum(v[0] for v in self.laps[nm].values()) for nm in names),
+            tuple(sum(v[1] for v in self.laps[nm].values()) for nm in names),
+            self.server.side.plans,  # the agents do not send plans: the best known
+        )

@@ -12,7 +12,7 @@ person ``k`` draws from its own generator, seeded by its ``seed:`` if given, els
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -144,19 +144,22 @@ def robot_parts(
     return RobotParts(ctx, strat, label, plan, start, source, notes)
 
 
-def shield_notes(sc: Scenario, contexts: list[AgentContext]) -> list[TimedEvent]:
+def shield_notes(sc: Scenario, robots: Sequence[RobotModel]) -> list[TimedEvent]:
     """A ``shield`` note for each robot whose sensing radius is below what the shield's
-    guarantee assumes against the largest robot or person of the scenario."""
+    guarantee assumes against the largest robot or person of the scenario.
+
+    Made from the robot models alone, so the in-process runner and the simulator server
+    of a distributed run (which has no agent contexts) note the same."""
     if not sc.shield.enabled:
         return []
     other = max([r.footprint_radius_m for r in sc.robots] + [p.radius_m for p in sc.people])
     out = []
-    for ctx in contexts:
-        need = required_sensing_radius_m(ctx.bounds, sc.shield, radius_m=ctx.footprint_radius_m,
+    for rm in robots:
+        need = required_sensing_radius_m(rm.bounds, sc.shield, radius_m=rm.footprint_radius_m,
                                          other_radius_m=other, dt_s=sc.dt_s)  # fmt: skip
-        if ctx.sensing_radius_m < need:
-            out.append(TimedEvent(0.0, ctx.name, "shield", (
-                f"assumption: sensing radius {ctx.sensing_radius_m:g} m is below the "
+        if rm.sensing_radius_m < need:
+            out.append(TimedEvent(0.0, rm.name, "shield", (
+                f"assumption: sensing radius {rm.sensing_radius_m:g} m is below the "
                 f"{need:.2f} m the guarantee needs (docs/shield.md)")))  # fmt: skip
     return out
 
@@ -188,7 +191,7 @@ def prepare(
         names.append(part.label)
     people = tuple(person_model(p, ws) for p in sc.people)
     model = SimModel(ws, tuple(robots), people, sc.dt_s)
-    notes += shield_notes(sc, contexts)
+    notes += shield_notes(sc, robots)
     seeds = tuple(
         p.motion.seed if isinstance(p.motion, RandomWalkMotion) else None for p in sc.people
     )

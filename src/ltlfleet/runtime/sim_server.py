@@ -37,7 +37,7 @@ from ltlfleet.errors import FormatError, LtlfleetError
 from ltlfleet.geometry import Point, Pose
 from ltlfleet.planning import Plan, compile_robot_tasks, optimal_plan
 from ltlfleet.runtime.agent import Agent, TimedEvent
-from ltlfleet.runtime.setup import person_model
+from ltlfleet.runtime.setup import person_model, shield_notes
 from ltlfleet.runtime.tick_hook import TickHook
 from ltlfleet.runtime.tick_loop import RunResult, SourceTotals, TickCommands, run_ticks
 from ltlfleet.runtime.transport_stats import RobotTransport, TransportStats
@@ -167,6 +167,7 @@ class SimServer:
         result = run_ticks(
             model, world, source, steps=steps, rng=rng, person_rngs=person_rngs,
             plans=self.side.plans, seed=self.seed, strategy_names=self.side.strategy_names,
+            initial_events=shield_notes(self.sc, model.robots),
             before_tick=self.before_tick, on_tick=self.on_tick,
         )  # fmt: skip
         self._drain_late(steps)
@@ -304,15 +305,19 @@ class _BusSource:
         srv._publish_views(k, t, world, detections, alive, self.sent)
         got = srv._collect(k, alive, sent_at)
         self.sent = {nm: msg.broadcasts for nm, msg in got.items()}
-        commands, human = [], []
+        commands: list[Command] = []
+        human: list[bool] = []
+        notes: list[TimedEvent] = []
         for i, nm in enumerate(model.robot_names):
             msg = got.get(nm)
             commands.append(srv._apply(i, nm, msg, alive))
             human.append(msg is not None and msg.human_driven)
             if msg is not None:
                 self.laps[nm][msg.incarnation] = (msg.laps, msg.replans)
-                events += [TimedEvent(t, nm, e.kind, e.detail) for e in msg.events]
-        return TickCommands(tuple(commands), tuple(human), tuple(events))
+                for e in msg.events:  # the agent's setup notes: its human input is missing
+                    note = e.kind == "human_input_unavailable"
+                    (notes if note else events).append(TimedEvent(t, nm, e.kind, e.detail))
+        return TickCommands(tuple(commands), tuple(human), tuple(events), tuple(notes))
 
     def after_step(self, k: int) -> None:
         if self.server.params.real_time:

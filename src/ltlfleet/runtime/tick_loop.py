@@ -74,11 +74,17 @@ class RunResult:
 
 @dataclass(frozen=True, slots=True)
 class TickCommands:
-    """A source's answer for one tick: one command per robot, in robot order."""
+    """A source's answer for one tick: one command per robot, in robot order.
+
+    ``notes`` are setup notes the source learned only now (an agent elsewhere says in its
+    first reply why its human input is missing); they are recorded ahead of the run's
+    ``initial_events``, where the in-process runner has them from the start.
+    """
 
     commands: tuple[Command, ...]
     human_driven: tuple[bool, ...]
     events: tuple[TimedEvent, ...] = ()
+    notes: tuple[TimedEvent, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -158,6 +164,7 @@ def run_ticks(
     human_tr = np.zeros((steps + 1, n), dtype=bool)
     people_tr = np.zeros((steps + 1, p, 2))
     events: list[TimedEvent] = list(initial_events)
+    notes: list[TimedEvent] = []
     for k in range(steps + 1):
         t = float(times[k])
         if before_tick is not None:
@@ -179,6 +186,7 @@ def run_ticks(
         out = source.commands(k, t, model, world, geo, _detections(model, world, geo))
         human_tr[k] = out.human_driven
         events += out.events
+        notes += out.notes
         world, outcome = step_world(world, out.commands, model, rng, person_rngs)
         robots_tr[k, :, 3] = [r.command.v_mps for r in world.robots]  # as applied (saturated)
         robots_tr[k, :, 4] = [r.command.w_radps for r in world.robots]
@@ -186,6 +194,7 @@ def run_ticks(
         source.after_step(k)
         if on_tick is not None:
             on_tick(float(times[k + 1]))
+    events = notes + events
     events.sort(key=lambda e: e.time_s)  # stable: same-time events keep their order
     totals = source.totals()
     stats = metrics.finish(list(totals.laps), list(totals.replans), events)

@@ -79,13 +79,15 @@ def _same_run(a: RunResult, b: RunResult) -> None:
     assert _events(a) == _events(b)
     assert a.stats == b.stats
     assert a.collisions == b.collisions
+    assert a.final_plans == b.final_plans  # the agents report their plans in their commands
 
 
 def test_exp1_in_process_and_through_the_simulator_server_are_one_run() -> None:
     sc = load_scenario(EXP1)
-    reference = run_scenario(sc, duration_s=8.0)
+    reference = run_scenario(sc, duration_s=12.5)
     assert any(e.kind == "conflict" for e in reference.events)  # the agents talked
-    _same_run(reference, _through_the_server(sc, 8.0))
+    assert reference.final_plans != reference.plans  # one replanned (at 11.7 s)
+    _same_run(reference, _through_the_server(sc, 12.5))
 
 
 def test_applied_commands_and_setup_notes_are_recorded_alike() -> None:

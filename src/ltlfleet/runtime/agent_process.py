@@ -35,7 +35,7 @@ from pathlib import Path
 
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError, LtlfleetError
-from ltlfleet.planning import compile_robot_tasks, optimal_plan
+from ltlfleet.planning import Plan, compile_robot_tasks, optimal_plan
 from ltlfleet.runtime.agent import TOPIC_PREFIX, Agent
 from ltlfleet.runtime.setup import RobotParts, robot_parts
 from ltlfleet.runtime.strategies import (
@@ -127,6 +127,7 @@ def run_agent(
     status = bus.subscribe(tp.status)
     incarnation = time.time_ns() & 0x7FFFFFFFFFFF
     agent: Agent | None = None
+    sent_plan: Plan | None = None  # the plan last sent to the simulator
     channels = tuple(f"{TOPIC_PREFIX}/*/{ch}" for ch in p.strategy.channels)
     ticked = TickedBus(bus, robot, channels)
     last_tick = -1
@@ -197,11 +198,12 @@ def run_agent(
             events = tuple(pending) + tuple(Event(e.kind, e.detail) for e in out.events)
             pending = []
             cmd = out.command if not view.halted else Command()
+            plan, sent_plan = (agent.plan if agent.plan is not sent_plan else None), agent.plan
             msg = CommandMsg(
                 robot, view.tick, cmd, events, out.human_driven, incarnation, time.time(),
                 agent.laps, agent.replans, time.process_time(),
                 injected_drops() if injected_drops is not None else 0, ticked.take_sent(),
-                ticked.late,
+                ticked.late, plan,
             )  # fmt: skip
             bus.publish(tp.command(robot), codec.encode(msg))
             ticks += 1

@@ -151,8 +151,8 @@ class SimServer:
         """Run the whole clock; returns the run's result (transport figures in ``stats``).
 
         The tick itself is the in-process runner's (:func:`~ltlfleet.runtime.tick_loop.run_ticks`);
-        :class:`_BusSource` publishes the views and collects the commands. The agents do not
-        send their plans, so ``final_plans`` are the initial ones (replans are counted).
+        :class:`_BusSource` publishes the views and collects the commands; the final plans
+        are the ones the agents last reported in their commands.
         """
         model = self.side.model
         rng = np.random.default_rng(self.seed)
@@ -282,6 +282,7 @@ class _BusSource:
         self.was_alive = alive
         self.t_wall0 = t_wall0
         self.sent: dict[str, tuple[SentCount, ...]] = {}  # last tick's broadcasts, per robot
+        self.plans = list(server.side.plans)  # the newest plan each agent reported
         self.laps: dict[str, dict[int, tuple[int, int]]] = {
             nm: {} for nm in server.side.model.robot_names
         }
@@ -314,6 +315,8 @@ class _BusSource:
             human.append(msg is not None and msg.human_driven)
             if msg is not None:
                 self.laps[nm][msg.incarnation] = (msg.laps, msg.replans)
+                if msg.plan is not None:
+                    self.plans[i] = msg.plan
                 for e in msg.events:  # the agent's setup notes: its human input is missing
                     note = e.kind == "human_input_unavailable"
                     (notes if note else events).append(TimedEvent(t, nm, e.kind, e.detail))
@@ -330,5 +333,5 @@ class _BusSource:
         return SourceTotals(
             tuple(sum(v[0] for v in self.laps[nm].values()) for nm in names),
             tuple(sum(v[1] for v in self.laps[nm].values()) for nm in names),
-            self.server.side.plans,  # the agents do not send plans: the best known
+            tuple(self.plans),
         )

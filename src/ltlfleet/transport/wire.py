@@ -37,6 +37,7 @@ from typing import ClassVar, Literal
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import FormatError
 from ltlfleet.geometry import Point, Pose
+from ltlfleet.planning import Plan
 from ltlfleet.sim.events import Event
 from ltlfleet.sim.sensing import SensedDisc
 from ltlfleet.transport import codec
@@ -192,10 +193,12 @@ class CommandMsg:
     ``broadcasts`` (v2) counts what the agent broadcast at this tick, per channel;
     ``broadcasts_late`` is this incarnation's running total of neighbours' broadcasts
     it did not hold when it decided the tick after theirs (it waited, then went on).
+    ``plan`` (v3) is the agent's plan when it differs from the last one this incarnation
+    sent (so always in its first reply), else None: the simulator reports the final plans.
     """
 
     MESSAGE_TYPE: ClassVar[str] = "ltlfleet.command"
-    SCHEMA_VERSION: ClassVar[int] = 2
+    SCHEMA_VERSION: ClassVar[int] = 3
 
     robot: str
     tick: int
@@ -210,6 +213,7 @@ class CommandMsg:
     injected_drops: int = 0
     broadcasts: tuple[SentCount, ...] = ()
     broadcasts_late: int = 0
+    plan: Plan | None = None
 
 
 @dataclass(frozen=True, slots=True)

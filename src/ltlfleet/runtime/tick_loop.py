@@ -89,11 +89,13 @@ class TickCommands:
 
 @dataclass(frozen=True, slots=True)
 class SourceTotals:
-    """What a source knows at the end: laps and replans per robot, the plans in force."""
+    """What a source knows at the end: laps and replans per robot, the plans in force, and
+    ``events`` it gathered on its own (each stamped with its time; a ROS 2 agent's status)."""
 
     laps: tuple[int, ...]
     replans: tuple[int, ...]
     final_plans: tuple[Plan, ...]
+    events: tuple[TimedEvent, ...] = ()
 
 
 class CommandSource(Protocol):
@@ -194,9 +196,9 @@ def run_ticks(
         source.after_step(k)
         if on_tick is not None:
             on_tick(float(times[k + 1]))
-    events = notes + events
-    events.sort(key=lambda e: e.time_s)  # stable: same-time events keep their order
     totals = source.totals()
+    events = notes + events + list(totals.events)
+    events.sort(key=lambda e: e.time_s)  # stable: same-time events keep their order
     stats = metrics.finish(list(totals.laps), list(totals.replans), events)
     trace = Trace(_frozen(times), _frozen(robots_tr), _frozen(human_tr), _frozen(people_tr))
     return RunResult(

@@ -14,6 +14,9 @@ Tick k at sim time t_k = k dt:
    ``real_time`` it paces ticks at wall time instead and never waits;
 4. steps the world under the newest ``cmd_vel`` of every robot (saturated).
 
+Steps 1 and 4 and the trace are the one tick loop of :mod:`ltlfleet.runtime.tick_loop`
+(so the trace records the commands as applied); :class:`_RosSource` does 2 and 3.
+
 The result is the in-process runner's :class:`~ltlfleet.runtime.runner.RunResult`, so
 the same report.json and figure are made from it, plus the transport figures (agent
 latency odometry-in to cmd_vel-out, round trips, CPU) of
@@ -24,7 +27,7 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -37,14 +40,15 @@ from ltlfleet.adapters.ros2.seam import executor, qos, ros
 from ltlfleet.dynamics import Command, saturate
 from ltlfleet.errors import LtlfleetError
 from ltlfleet.geometry import Point
-from ltlfleet.runtime.agent import TimedEvent
+from ltlfleet.runtime.agent import Agent, TimedEvent
 from ltlfleet.runtime.agent_process import prepare_agent
-from ltlfleet.runtime.metrics import MetricsAccumulator
-from ltlfleet.runtime.runner import RunResult, Trace
-from ltlfleet.runtime.sim_server import RobotTransport, TransportStats, world_model
+from ltlfleet.runtime.sim_server import world_model
 from ltlfleet.runtime.strategies import HumanInputSource, HumanView
-from ltlfleet.sim.collisions import obstacle_field, step_geometry
-from ltlfleet.sim.world import WorldState, initial_world, step_world
+from ltlfleet.runtime.tick_loop import RunResult, SourceTotals, TickCommands, run_ticks
+from ltlfleet.runtime.transport_stats import RobotTransport, TransportStats
+from ltlfleet.sim.collisions import StepGeometry
+from ltlfleet.sim.sensing import Detections
+from ltlfleet.sim.world import SimModel, WorldState, initial_world
 from ltlfleet.world.scenario import Scenario
 
 __all__ = ["RosSim", "SimSettings"]
@@ -89,6 +93,7 @@ class RosSim:
         self.stats = TransportStats({n: RobotTransport() for n in names})
         self._tick_s: float | None = None
         self._sent_at = 0.0
+        self._t_wall0 = 0.0
         self.humans: dict[int, HumanInputSource] = {}
         for i in sorted(self.side.human_robots):
             parts = prepare_agent(sc, names[i], scenario_dir=scenario_dir)
@@ -230,49 +235,39 @@ class RosSim:
         return out
 
     def run(self) -> RunResult:
-        """Run the clock for the whole duration; the run's result (transport: ``stats``)."""
+        """Run the clock for the whole duration; the run's result (transport: ``stats``).
+
+        The tick is the in-process runner's (:func:`~ltlfleet.runtime.tick_loop.run_ticks`);
+        :class:`_RosSource` publishes the odometry and collects ``cmd_vel``.
+        """
         model = self.side.model
-        n, p = len(model.robots), len(model.people)
         seed = self.sc.seed
         rng = np.random.default_rng(seed)
         person_rngs = [np.random.default_rng(s if s is not None else [seed, k])
                        for k, s in enumerate(self.side.person_seeds)]  # fmt: skip
         world = initial_world(model, rng)
         steps = max(0, round(self.s.duration_s / model.dt_s))
-        obstacles = obstacle_field(model.workspace)
-        metrics = MetricsAccumulator(model, world)
-        times = np.arange(steps + 1, dtype=np.float64) * model.dt_s
-        robots_tr = np.zeros((steps + 1, n, 5))
-        human_tr = np.zeros((steps + 1, n), dtype=bool)
-        people_tr = np.zeros((steps + 1, p, 2))
-        events: list[TimedEvent] = []
         t_wall0 = time.monotonic()
-        for k in range(steps + 1):
-            t = float(times[k])
-            rxy, pxy = world.robot_xy(), world.person_xy()
-            geo = step_geometry(rxy, model.robot_radii, pxy, model.person_radii, obstacles)
-            events += metrics.observe(t, geo, world)
-            robots_tr[k, :, 0:2] = rxy
-            robots_tr[k, :, 2] = [r.pose.theta_rad for r in world.robots]
-            if p:
-                people_tr[k] = pxy
-            if k == steps:
-                break
-            sent_at = time.monotonic()
-            self._tick_s, self._sent_at = t, sent_at
-            self._publish(t, world, pxy, rxy)
-            if self.s.real_time:
-                self._pace(t_wall0 + (k + 1) * model.dt_s)
-            else:
-                self._await(t, sent_at)
-            commands = self._commands()
-            for i, (nm, cmd) in enumerate(zip(self.names, commands, strict=True)):
-                robots_tr[k, i, 3], robots_tr[k, i, 4] = cmd.v_mps, cmd.w_radps
-                human_tr[k, i] = self.inbox[nm].status.get("mode") == "human"
-            world, outcome = step_world(world, commands, model, rng, person_rngs)
-            events += metrics.after_step(world, outcome)
-        return self._result(world, metrics, events, (times, robots_tr, human_tr, people_tr),
-                            steps, t_wall0)  # fmt: skip
+        result = run_ticks(
+            model, world, _RosSource(self, t_wall0), steps=steps, rng=rng,
+            person_rngs=person_rngs, plans=self.side.plans, seed=seed,
+            strategy_names=self.side.strategy_names,
+        )  # fmt: skip
+        self.stats.ticks = steps
+        self.stats.wall_s = time.monotonic() - t_wall0
+        return result
+
+    def _tick(self, k: int, t: float, world: WorldState) -> TickCommands:
+        """Publish tick k, wait for (or pace to) the answers, take the newest commands."""
+        sent_at = time.monotonic()
+        self._tick_s, self._sent_at = t, sent_at
+        self._publish(t, world, world.person_xy(), world.robot_xy())
+        if self.s.real_time:
+            self._pace(self._t_wall0 + (k + 1) * self.side.model.dt_s)
+        else:
+            self._await(t, sent_at)
+        human = tuple(self.inbox[nm].status.get("mode") == "human" for nm in self.names)
+        return TickCommands(tuple(self._commands()), human)
 
     def _pace(self, until: float) -> None:
         while True:
@@ -281,22 +276,41 @@ class RosSim:
                 return
             self.executor.spin_once(timeout_sec=min(left, 0.01))
 
-    def _result(self, world: WorldState, metrics: MetricsAccumulator, events: list[TimedEvent],
-                arrays: tuple[Any, ...], steps: int, t_wall0: float) -> RunResult:  # fmt: skip
+    def _totals(self) -> SourceTotals:
         self.executor.spin_once(timeout_sec=0.05)  # the last statuses
-        model = self.side.model
-        for box in self.inbox.values():
-            events += box.events
-        events.sort(key=lambda e: e.time_s)
         boxes = [self.inbox[nm] for nm in self.names]
-        stats = metrics.finish([b.cycles for b in boxes], [b.replans for b in boxes], events)
-        for a in arrays:
-            a.setflags(write=False)
-        self.stats.ticks = steps
-        self.stats.wall_s = time.monotonic() - t_wall0
-        return RunResult(
-            model=model, plans=self.side.plans, final_plans=self.side.plans, stats=stats,
-            events=tuple(events), collisions=metrics.collisions, trace=Trace(*arrays),
-            duration_s=steps * model.dt_s, seed=self.sc.seed,
-            strategies=self.side.strategy_names, final_world=world,
-        )  # fmt: skip
+        return SourceTotals(
+            tuple(b.cycles for b in boxes), tuple(b.replans for b in boxes), self.side.plans,
+            tuple(e for b in boxes for e in b.events),  # stamped by the agents
+        )
+
+
+class _RosSource:
+    """The ROS 2 simulator's command source (:class:`~ltlfleet.runtime.tick_loop.CommandSource`).
+
+    The agent nodes do not send their plans: the final plans are the initial ones.
+    """
+
+    def __init__(self, sim: RosSim, t_wall0: float) -> None:
+        self.sim = sim
+        sim._t_wall0 = t_wall0
+
+    @property
+    def agents(self) -> Sequence[Agent]:
+        return ()
+
+    @property
+    def accepts_changes(self) -> bool:
+        return False
+
+    def commands(
+        self, k: int, t: float, model: SimModel, world: WorldState, geo: StepGeometry,
+        detections: Sequence[Detections],
+    ) -> TickCommands:  # fmt: skip
+        return self.sim._tick(k, t, world)
+
+    def after_step(self, k: int) -> None:
+        return None
+
+    def totals(self) -> SourceTotals:
+        return self.sim._totals()

@@ -1,7 +1,9 @@
 """The runner's per-tick hook: what an outside controller (live view, bridge) sees and changes.
 
-:func:`ltlfleet.runtime.runner.run` calls ``before_tick(state)`` at the start of every
-tick, before sensing, with a :class:`TickState`. The hook may
+The tick loop (:func:`ltlfleet.runtime.tick_loop.run_ticks`, under the in-process runner
+and the simulator server) calls ``before_tick(state)`` at the start of every tick, before
+sensing, with a :class:`TickState`. In a distributed run the hook is a watcher: it sees
+no agents and what it returns is ignored. In-process, the hook may
 
 * take its time (pause, pace the run at real time): the simulation waits for it;
 * change the agents through :mod:`ltlfleet.runtime.run_changes` (a new task, a newly

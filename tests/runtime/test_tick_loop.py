@@ -51,8 +51,7 @@ def _through_the_server(sc: Scenario, duration_s: float) -> RunResult:
     params = RuntimeParams.model_validate({"tick_timeout_s": 10.0})
     server = SimServer(sc, bus, duration_s=duration_s, params=params)
     threads = [
-        threading.Thread(target=run_agent, args=(sc, r.name, bus), daemon=True)
-        for r in sc.robots
+        threading.Thread(target=run_agent, args=(sc, r.name, bus), daemon=True) for r in sc.robots
     ]
     for t in threads:
         t.start()

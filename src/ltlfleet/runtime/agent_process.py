@@ -36,7 +36,7 @@ from pathlib import Path
 
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError, LtlfleetError
-from ltlfleet.planning import compile_robot_tasks, optimal_plan
+from ltlfleet.planning import Plan, compile_robot_tasks, optimal_plan
 from ltlfleet.runtime.agent import TOPIC_PREFIX, Agent, AgentStep
 from ltlfleet.runtime.setup import RobotParts, robot_parts
 from ltlfleet.runtime.strategies import (
@@ -185,16 +185,18 @@ def _step(agent: Agent, p: RobotParts, ticked: TickedBus, view: WorldView) -> Ag
 def _reply(
     robot: str, incarnation: int, view: WorldView, agent: Agent, out: AgentStep,
     pending: list[Event], ticked: TickedBus, injected_drops: Callable[[], int] | None,
+    plan: Plan | None,
 ) -> CommandMsg:
     """Step 4's answer to ``view``: the command (a stop if the simulator halted the robot),
-    the events since the last reply, and this incarnation's running totals."""
+    the events since the last reply, this incarnation's running totals and its plan when
+    it changed since the last reply."""
     events = tuple(pending) + tuple(Event(e.kind, e.detail) for e in out.events)
     cmd = out.command if not view.halted else Command()
     return CommandMsg(
         robot, view.tick, cmd, events, out.human_driven, incarnation, time.time(),
         agent.laps, agent.replans, time.process_time(),
         injected_drops() if injected_drops is not None else 0, ticked.take_sent(),
-        ticked.late,
+        ticked.late, plan,
     )  # fmt: skip
 
 
@@ -224,6 +226,7 @@ def run_agent(
     status = bus.subscribe(tp.status)
     incarnation = time.time_ns() & 0x7FFFFFFFFFFF
     agent: Agent | None = None
+    sent_plan: Plan | None = None  # the plan last sent to the simulator
     channels = tuple(f"{TOPIC_PREFIX}/*/{ch}" for ch in p.strategy.channels)
     ticked = TickedBus(bus, robot, channels)
     last_tick = -1
@@ -233,7 +236,7 @@ def run_agent(
     ticks = skipped = 0
     resumed: int | None = None
     last_heard = time.monotonic()
-    pending: list[Event] = [Event("hold", n) for n in p.notes]
+    pending: list[Event] = [Event("human_input_unavailable", n) for n in p.notes]
     with _present(bus, tp.agent_alive(robot), ticked, views, status):
         while True:
             if not wait_for_sample(views, 0.05):
@@ -265,7 +268,9 @@ def run_agent(
                 budget = broadcast_wait_fraction * view.reply_within_s
                 ticked.await_announced(view, last_heard + budget)
             out = _step(agent, p, ticked, view)
-            msg = _reply(robot, incarnation, view, agent, out, pending, ticked, injected_drops)
+            plan, sent_plan = (agent.plan if agent.plan is not sent_plan else None), agent.plan
+            msg = _reply(robot, incarnation, view, agent, out, pending, ticked, injected_drops,
+                         plan)  # fmt: skip
             pending = []
             bus.publish(tp.command(robot), codec.encode(msg))
             ticks += 1

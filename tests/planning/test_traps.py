@@ -165,7 +165,7 @@ def test_the_mpc_and_the_mic_use_the_one_trap_rule() -> None:
     from ltlfleet.planning import avoid_regions
     from ltlfleet.runtime.setup import prepare
     from ltlfleet.runtime.strategies import Observation
-    from ltlfleet.runtime.strategies.comm_free import mpc_problem_for
+    from ltlfleet.runtime.strategies.comm_free_problem import mpc_problem_for
     from ltlfleet.runtime.strategies.mixed_initiative import surroundings
     from ltlfleet.world import scenario_from_dict
 

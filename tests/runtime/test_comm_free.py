@@ -86,7 +86,7 @@ def test_lost_discs_are_held_for_hold_s_then_dropped() -> None:
 
     from ltlfleet.geometry import Point
     from ltlfleet.runtime.strategies import SensedDisc
-    from ltlfleet.runtime.strategies.comm_free import _extrapolate, track_discs
+    from ltlfleet.runtime.strategies.comm_free_problem import extrapolate, track_discs
 
     disc = SensedDisc("person", "p", Point(1.0, 0.0), -0.5, 0.0, 0.25)
 
@@ -98,7 +98,7 @@ def test_lost_discs_are_held_for_hold_s_then_dropped() -> None:
     assert seen == ((disc, 0.0),)
     held = track_discs(seen, Obs(1.0, ()), 1.5)  # type: ignore[arg-type]
     assert held == seen
-    assert _extrapolate(disc, 0.0, 1.0).position == Point(0.5, 0.0)
+    assert extrapolate(disc, 0.0, 1.0).position == Point(0.5, 0.0)
     assert track_discs(held, Obs(2.0, ()), 1.5) == ()  # type: ignore[arg-type]
     again = replace(disc, position=Point(0.9, 0.0))
     assert track_discs(held, Obs(1.2, (again,)), 1.5) == ((again, 1.2),)  # type: ignore[arg-type]
@@ -179,7 +179,7 @@ def test_passing_point_is_right_of_the_disc_and_admissible() -> None:
 def test_a_robot_being_passed_is_held_longer_at_its_last_position() -> None:
     from ltlfleet.geometry import Point
     from ltlfleet.runtime.strategies import SensedDisc
-    from ltlfleet.runtime.strategies.comm_free import _extrapolate, track_discs
+    from ltlfleet.runtime.strategies.comm_free_problem import extrapolate, track_discs
 
     other = SensedDisc("robot", "r", Point(1.0, 0.0), -0.3, 0.0, 0.2)
 
@@ -194,4 +194,4 @@ def test_a_robot_being_passed_is_held_longer_at_its_last_position() -> None:
     assert kept == seen
     assert track_discs(seen, Obs(6.5), 1.5, passing=frozenset({"r"}),  # type: ignore[arg-type]
                        pass_hold_s=6.0) == ()
-    assert _extrapolate(other, 0.0, 3.0, 0.0).position == Point(1.0, 0.0)
+    assert extrapolate(other, 0.0, 3.0, 0.0).position == Point(1.0, 0.0)

@@ -39,14 +39,11 @@ from typing import Any
 
 from ltlfleet.control.mpc.controller import (
     MovingDisc,
-    MpcProblem,
     MpcResult,
     MpcSolver,
     MpcWarmStart,
     build_mpc,
 )
-from ltlfleet.control.mpc.passing import PassingRule, in_the_way, passing_point
-from ltlfleet.control.mpc.problem import shape_distance
 from ltlfleet.control.nominal import (
     PlanProgress,
     nominal_command,
@@ -57,7 +54,6 @@ from ltlfleet.coordination.motion import detour_point, trap_stop, wall_stop
 from ltlfleet.coordination.people import crossing_ahead
 from ltlfleet.coordination.standoff import cut_regions
 from ltlfleet.dynamics import Command
-from ltlfleet.geometry import Box, Point, Pose, Shape
 from ltlfleet.planning import Plan, avoid_regions
 from ltlfleet.runtime.strategies import (
     AgentContext,
@@ -65,6 +61,14 @@ from ltlfleet.runtime.strategies import (
     Event,
     Observation,
     SensedDisc,
+)
+from ltlfleet.runtime.strategies.comm_free_problem import (
+    discs_in_the_way,
+    extrapolate,
+    max_planes,
+    mpc_problem_for,
+    static_shapes,
+    track_discs,
 )
 from ltlfleet.runtime.strategies.comm_free_standoff import (
     Standoff,
@@ -99,91 +103,6 @@ class CommFreeMemory:
     tracked: tuple[tuple[SensedDisc, float], ...] = ()
     passing: frozenset[str] = frozenset()
     standoff: Standoff = field(default_factory=Standoff)
-
-
-def static_shapes(ctx: AgentContext) -> tuple[Shape, ...]:
-    """Known static obstacles: obstacle shapes and the shapes of blocked regions."""
-    ws = ctx.workspace
-    return tuple(ws.obstacles) + tuple(ws.regions[i].shape for i in sorted(ws.blocked))
-
-
-def _nearest(shapes: tuple[Shape, ...], p: Point, reach_m: float, k: int) -> tuple[Shape, ...]:
-    scored = sorted(
-        ((shape_distance(p, s), i) for i, s in enumerate(shapes)), key=lambda t: t
-    )
-    return tuple(shapes[i] for d, i in scored[:k] if d <= reach_m)
-
-
-def mpc_problem_for(
-    ctx: AgentContext, obs: Observation, target: int, *, max_sensed: int = MAX_SENSED,
-    max_static: int = MAX_STATIC, max_traps: int = MAX_TRAPS,
-    discs: tuple[SensedDisc, ...] | None = None, goal: Point | None = None,
-) -> MpcProblem:
-    """The instance of eq. (3) for this robot and tick, X_des = region ``target``.
-
-    Only the nearest sensed discs, static shapes and trap regions that the robot could
-    reach within the horizon (plus a metre) fill the solver's fixed slots. ``discs``
-    replaces the sensed robots and people (e.g. with recently lost ones added); ``goal``
-    replaces the centre of X_des as the tracked point (a detour through a shared edge),
-    without the terminal condition.
-    """
-    p = obs.pose.point
-    reach = ctx.bounds.v_max_mps * ctx.mpc.horizon_s + 1.0
-    found = obs.robots + obs.people if discs is None else discs
-    sensed = sorted(found, key=lambda d: d.position.distance_to(p))
-    moving = tuple(
-        MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps, d.vy_mps)
-        for d in sensed[:max_sensed]
-    )
-    traps_idx = sorted(avoid_regions(ctx.task, obs.buchi, obs.region)) if obs.buchi else []
-    traps = tuple(ctx.workspace.regions[i].shape for i in traps_idx)
-    region = ctx.workspace.regions[target]
-    static = _nearest(static_shapes(ctx), p, reach, max_static)
-    near_traps = _nearest(traps, p, reach, max_traps)
-    robots = tuple(m for m, d in zip(moving, sensed, strict=False) if d.kind == "robot")
-    passing = passing_point(obs.pose, ctx.centres[target], robots, passing_rule(ctx),
-                            workspace=ctx.workspace.bounds, static=static, traps=near_traps)
-    aim = ctx.centres[target] if goal is None else goal
-    passing = passing if goal is None else None
-    return MpcProblem(
-        target=aim if passing is None else passing,
-        target_region=region.shape if passing is None and goal is None else None,
-        moving=moving,
-        static=static,
-        traps=near_traps,
-        workspace=ctx.workspace.bounds,
-        robot_radius_m=ctx.footprint_radius_m,
-    )
-
-
-def passing_rule(ctx: AgentContext) -> PassingRule:
-    """The right-hand passing rule for this robot (``mpc.clearance_m``, ``mpc.pass_gap_m``)."""
-    return PassingRule(ctx.footprint_radius_m, clearance_m=ctx.mpc.clearance_m,
-                       gap_m=ctx.mpc.pass_gap_m)
-
-
-def discs_in_the_way(
-    ctx: AgentContext, pose: Pose, target: int, discs: tuple[SensedDisc, ...]
-) -> frozenset[str]:
-    """Names of the *robots* in the way to the centre of region ``target`` (being passed).
-
-    Only robots: a robot that left the sensing disc while being passed is, by the same
-    rule, passing too, so keeping it where it was last seen is a fair guess. A person is
-    not bound by the rule; a lost person is extrapolated for ``hold_s`` as before.
-    """
-    rule = passing_rule(ctx)
-    goal = ctx.centres[target]
-    return frozenset(
-        d.name for d in discs
-        if d.kind == "robot" and in_the_way(
-            pose, goal, (MovingDisc(d.position.x_m, d.position.y_m, d.radius_m),), rule
-        ) is not None
-    )
-
-
-def _max_planes(ctx: AgentContext) -> int:
-    shapes = static_shapes(ctx) + tuple(r.shape for r in ctx.workspace.regions)
-    return max([4] + [len(s.vertices()) for s in shapes if not isinstance(s, Box)])
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -272,7 +191,7 @@ class CommFreeStrategy:
             events.append(Event("mpc_activation", f"#{activations}: sensed {names}"))
         # A disc being passed is kept where it was last seen; others move on for hold_s.
         discs = tuple(
-            _extrapolate(d, seen, obs.time_s, 0.0 if d.name in memory.passing else math.inf)
+            extrapolate(d, seen, obs.time_s, 0.0 if d.name in memory.passing else math.inf)
             for d, seen in tracked
         )
         passing = discs_in_the_way(ctx, obs.pose, target, discs)
@@ -352,40 +271,6 @@ def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed:
     return nominal_command(obs.pose, via or goal, ctx.nominal, ctx.bounds)
 
 
-def track_discs(
-    previous: tuple[tuple[SensedDisc, float], ...], obs: Observation, hold_s: float, *,
-    passing: frozenset[str] = frozenset(), pass_hold_s: float = 0.0,
-) -> tuple[tuple[SensedDisc, float], ...]:
-    """The discs sensed now (stamped now), plus those lost less than ``hold_s`` ago, and
-    those lost less than ``pass_hold_s`` ago that were in the way (names in ``passing``).
-
-    Keeping a disc that just left the sensing disc for a moment (extrapolated at its last
-    velocity) stops the MPC and the nominal controller from taking turns at the edge of
-    the disc -- the MPC backs off, the obstacle drops out of range, the nominal controller
-    drives back in -- which would otherwise be a standoff. A disc being passed is kept
-    longer: otherwise the nominal controller, back in charge, steers the robot back onto
-    the line through the cell centres and undoes the sidestep of the pass.
-    """
-    now = obs.robots + obs.people
-    names = {d.name for d in now}
-    kept = tuple(
-        (d, seen) for d, seen in previous
-        if d.name not in names and (obs.time_s - seen <= hold_s
-                                    or (d.name in passing and obs.time_s - seen <= pass_hold_s))
-    )
-    return tuple((d, obs.time_s) for d in now) + kept
-
-
-def _extrapolate(d: SensedDisc, seen_s: float, now_s: float, max_s: float = math.inf
-                 ) -> SensedDisc:
-    """The disc moved on at its last velocity for ``now_s - seen_s`` (at most ``max_s``)."""
-    dt = min(now_s - seen_s, max_s)
-    if dt <= 0.0:
-        return d
-    p = Point(d.position.x_m + d.vx_mps * dt, d.position.y_m + d.vy_mps * dt)
-    return SensedDisc(d.kind, d.name, p, d.vx_mps, d.vy_mps, d.radius_m)
-
-
 def task_has_traps(ctx: AgentContext) -> bool:
     """Whether any Büchi state (alone) or the initial set has trap regions."""
     task = ctx.task
@@ -401,7 +286,7 @@ def make(ctx: AgentContext) -> CommFreeStrategy:
     only if the task has trap regions at all.
     """
     mpc = ctx.mpc
-    planes = _max_planes(ctx)
+    planes = max_planes(ctx)
     if planes > mpc.max_planes:
         mpc = mpc.model_copy(update={"max_planes": planes})
     n_static = min(MAX_STATIC, len(static_shapes(ctx)))

@@ -164,14 +164,17 @@ class Ram:
 
 def test_a_lost_robot_stops_while_the_others_go_on() -> None:
     """Driven into its forbidden cell, a robot stops for good with one ``task_lost`` event;
-    the other robot completes its cycles."""
+    the other robot completes its cycles. The shield is off: it would stop the ram at the
+    border of R2 (its trap rule), and this test is about what happens after an entry
+    (pushed by hand, or with the shield disabled); tests/runtime/test_shield_episodes.py
+    covers the shield keeping robots out of trap regions."""
     sc = scenario_from_dict({
         "workspace": {"grid": {"rows": 3, "cols": 4, "cell_m": 1.0}},
         "robots": [
             {"name": "lost", "start": {"x_m": 0.5, "y_m": 0.5}, "task": "[]<> R5 && [] !R2"},
             {"name": "other", "start": {"x_m": 0.5, "y_m": 2.5}, "task": "[]<> R11 && []<> R12"},
         ],
-        "duration_s": 60, "strategy": "nominal",
+        "duration_s": 60, "strategy": "nominal", "shield": {"enabled": False},
     })  # fmt: skip
     prep = prepare(sc)
     from dataclasses import replace

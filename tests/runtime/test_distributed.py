@@ -23,9 +23,8 @@ from ltlfleet.geometry import Pose
 from ltlfleet.io.report import build_report
 from ltlfleet.io.scenario import load_scenario, parse_scenario_text
 from ltlfleet.runtime.agent_process import AgentSummary, run_agent
-from ltlfleet.runtime.distributed import AgentRestart, faulty, run_distributed
+from ltlfleet.runtime.distributed import AgentRestart, run_distributed
 from ltlfleet.runtime.procs import ProcessGroup, ltlfleet_argv
-from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.setup import run_scenario
 from ltlfleet.runtime.sim_server import SimServer
 from ltlfleet.transport import codec
@@ -39,7 +38,7 @@ from ltlfleet.transport.wire import (
 )
 from ltlfleet.transport.zenoh_bus import free_tcp_port
 from ltlfleet.world.config import RuntimeParams
-from ltlfleet.world.scenario import Scenario
+from support.threaded import threaded_run
 
 pytest.importorskip("zenoh")
 
@@ -76,21 +75,8 @@ def _same_report(a: dict[str, object], b: dict[str, object]) -> None:
 def test_threads_on_inprocess_bus_match_the_runner() -> None:
     """Clock protocol without processes: agents in threads, one shared in-process bus."""
     sc = parse_scenario_text(TWO_PATROLS)
-    bus = InProcessBus()
     params = _params(tick_timeout_s=5.0)
-    server = SimServer(sc, bus, params=params)
-    threads = [
-        threading.Thread(target=run_agent, args=(sc, r.name, bus), daemon=True)
-        for r in sc.robots
-    ]
-    for t in threads:
-        t.start()
-    server.wait_for_agents(30.0)
-    result = server.run()
-    server.close()
-    for t in threads:
-        t.join(timeout=10)
-    assert not any(t.is_alive() for t in threads)
+    result, server = threaded_run(sc, params, sc.duration_s)
     reference = run_scenario(sc)
     _same_report(build_report(reference, sc), build_report(result, sc))
     assert all(s.suffix_cycles >= 1 for s in result.stats)
@@ -129,30 +115,6 @@ def test_lost_agent_halts_its_robot() -> None:
     assert server.stats.malformed == 1
 
 
-def _threaded_run(sc: Scenario, params: RuntimeParams, duration_s: float) -> tuple[
-    RunResult, SimServer
-]:  # fmt: skip
-    """Simulator and agents in threads on one in-process bus, each agent behind its faults."""
-    shared = InProcessBus()
-    server = SimServer(sc, shared, duration_s=duration_s, params=params)
-    threads = []
-    for i, r in enumerate(sc.robots):
-        bus, injected = faulty(shared, params, role=1 + i, seed=sc.seed, topics=Topics())
-        threads.append(threading.Thread(
-            target=run_agent, args=(sc, r.name, bus),
-            kwargs={"injected_drops": injected}, daemon=True,
-        ))  # fmt: skip
-    for t in threads:
-        t.start()
-    server.wait_for_agents(30.0)
-    result = server.run()
-    server.close()
-    for t in threads:
-        t.join(timeout=10)
-    assert not any(t.is_alive() for t in threads)
-    return result, server
-
-
 def test_slow_broadcasts_are_still_heard_at_the_next_tick() -> None:
     """Every broadcast arrives after the next view (the load case): still the same run.
 
@@ -163,7 +125,7 @@ def test_slow_broadcasts_are_still_heard_at_the_next_tick() -> None:
     sc = load_scenario(EXP1)
     params = _params(delay_s=0.015, delay_fraction=1.0, fault_channels=["broadcast"],
                      tick_timeout_s=5.0)  # fmt: skip
-    result, server = _threaded_run(sc, params, 20.0)
+    result, server = threaded_run(sc, params, 20.0)
     reference = run_scenario(sc, duration_s=20.0)
     assert any(e.kind == "conflict" for e in reference.events)  # broadcasts mattered
     _same_report(build_report(reference, sc), build_report(result, sc))
@@ -175,7 +137,7 @@ def test_lost_broadcasts_are_counted_late() -> None:
     """Broadcasts that never come: the agent waits a bounded time, goes on, counts them."""
     sc = load_scenario(EXP1)
     params = _params(drop_fraction=0.5, fault_channels=["broadcast"], tick_timeout_s=0.2)
-    result, server = _threaded_run(sc, params, 8.0)
+    result, server = threaded_run(sc, params, 8.0)
     tr = server.stats.to_json()
     assert tr["broadcasts_late"] > 0
     assert tr["broadcasts_late"] == sum(r["broadcasts_late"] for r in tr["robots"].values())
@@ -286,7 +248,7 @@ def test_delayed_commands_are_counted_late_not_applied() -> None:
     sc = parse_scenario_text(TWO_PATROLS)
     params = _params(delay_s=0.08, delay_fraction=0.3, fault_channels=["command"],
                      tick_timeout_s=0.03)  # fmt: skip
-    result, server = _threaded_run(sc, params, 4.0)
+    result, server = threaded_run(sc, params, 4.0)
     tr = server.stats.to_json()
     assert tr["late"] > 0
     for name, r in tr["robots"].items():

@@ -7,19 +7,16 @@ shared in-process bus; positions, applied commands, human flags and events must 
 
 from __future__ import annotations
 
-import threading
 from pathlib import Path
 
 import numpy as np
 
 from ltlfleet.io.scenario import load_scenario, parse_scenario_text
-from ltlfleet.runtime.agent_process import run_agent
 from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.setup import run_scenario
-from ltlfleet.runtime.sim_server import SimServer
-from ltlfleet.transport.bus import InProcessBus
 from ltlfleet.world.config import RuntimeParams
 from ltlfleet.world.scenario import Scenario
+from support.threaded import threaded_run
 
 ROOT = Path(__file__).resolve().parents[2]
 EXP1 = ROOT / "examples" / "paper" / "exp1_local_comm.yaml"
@@ -47,20 +44,8 @@ seed: 5
 
 
 def _through_the_server(sc: Scenario, duration_s: float) -> RunResult:
-    bus = InProcessBus()
     params = RuntimeParams.model_validate({"tick_timeout_s": 10.0})
-    server = SimServer(sc, bus, duration_s=duration_s, params=params)
-    threads = [
-        threading.Thread(target=run_agent, args=(sc, r.name, bus), daemon=True) for r in sc.robots
-    ]
-    for t in threads:
-        t.start()
-    server.wait_for_agents(30.0)
-    result = server.run()
-    server.close()
-    for t in threads:
-        t.join(timeout=10)
-    assert not any(t.is_alive() for t in threads)
+    result, server = threaded_run(sc, params, duration_s)
     tr = server.stats.to_json()
     assert tr["late"] == 0 and tr["dropped"] == 0
     return result

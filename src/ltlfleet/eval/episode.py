@@ -15,7 +15,7 @@ import json
 from typing import Any
 
 from ltlfleet.eval.generators import generate
-from ltlfleet.eval.spec import RECORD_SCHEMA, EpisodeSpec
+from ltlfleet.eval.spec import BASELINES, RECORD_SCHEMA, EpisodeSpec
 from ltlfleet.io.report import build_report
 from ltlfleet.runtime.setup import run_scenario
 from ltlfleet.world.scenario import Scenario, scenario_from_dict
@@ -32,6 +32,8 @@ def apply_spec(data: dict[str, Any], spec: EpisodeSpec) -> dict[str, Any]:
 
     The shield setting is written only if this build's scenario model has a ``shield``
     key (the shield lands separately); otherwise the record says ``"shield": null``.
+    A baseline (:data:`~ltlfleet.eval.spec.BASELINES`) runs unshielded unless the spec
+    asks for the shield (``cbf+shield``).
     """
     out = copy.deepcopy(data)
     out["strategy"] = spec.strategy
@@ -39,8 +41,11 @@ def apply_spec(data: dict[str, Any], spec: EpisodeSpec) -> dict[str, Any]:
     out["duration_s"] = spec.duration_s
     if not spec.people:
         out["people"] = []
-    if spec.shield is not None and "shield" in Scenario.model_fields:
-        out["shield"] = spec.shield
+    shield = spec.shield
+    if shield is None and spec.strategy in BASELINES:
+        shield = False
+    if shield is not None and "shield" in Scenario.model_fields:
+        out["shield"] = shield
     return out
 
 

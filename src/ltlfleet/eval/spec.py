@@ -14,11 +14,15 @@ from typing import Any
 
 from ltlfleet.errors import ScenarioError
 
-__all__ = ["FAMILIES", "RECORD_SCHEMA", "STRATEGY_NAMES", "EpisodeSpec", "parse_strategy"]
+__all__ = [
+    "BASELINES", "FAMILIES", "RECORD_SCHEMA", "STRATEGY_NAMES", "EpisodeSpec", "parse_strategy",
+]
 
 RECORD_SCHEMA = "ltlfleet.eval/1"
 FAMILIES: tuple[str, ...] = ("grid", "corridor", "rooms", "crowd", "hil")
-STRATEGY_NAMES: tuple[str, ...] = ("nominal", "local-comm", "comm-free")
+STRATEGY_NAMES: tuple[str, ...] = ("nominal", "local-comm", "comm-free", "cbf")
+BASELINES: frozenset[str] = frozenset({"cbf"})
+"""Baselines run unshielded unless asked (``cbf+shield``): the method itself is measured."""
 _MODIFIERS = {"noshield": ("shield", False), "shield": ("shield", True),
               "nopeople": ("people", False)}  # fmt: skip
 
@@ -28,8 +32,8 @@ class EpisodeSpec:
     """One episode: scenario ``family`` number ``index`` (generated from ``seed``), driven
     by ``strategy`` for ``duration_s`` simulated seconds.
 
-    ``shield``: None keeps the scenario's default, True/False asks for the safety shield on
-    or off (applied when this build has one, see :func:`ltlfleet.eval.episode.apply_spec`).
+    ``shield``: None keeps the scenario's default (off for the :data:`BASELINES`), True/False
+    asks for the safety shield on or off (see :func:`ltlfleet.eval.episode.apply_spec`).
     ``people=False`` removes every person (the "nominal without people" baseline).
     """
 

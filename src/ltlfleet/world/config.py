@@ -6,6 +6,7 @@ one of each. Each model is owned by the package that consumes it:
 ``NominalParams`` -> control.nominal, ``MpcParams`` -> control.mpc,
 ``LocalCommParams`` -> control.sampling_tree / coordination, ``MicParams`` and
 ``HumanInputSpec`` -> control.mic / humans, ``ShieldParams`` -> control.shield,
+``CbfParams`` -> control.cbf (the ``cbf`` baseline),
 ``RuntimeParams`` -> runtime.
 """
 
@@ -17,7 +18,7 @@ from pydantic import Field, model_validator
 
 from ltlfleet.world._strict import StrictModel
 
-Strategy = Literal["nominal", "local-comm", "comm-free"]
+Strategy = Literal["nominal", "local-comm", "comm-free", "cbf"]
 
 
 _Frozen = StrictModel  # frozen, extra keys refused, numbers finite and in range
@@ -170,6 +171,45 @@ class ShieldParams(_Frozen):
     min_threat_speed_mps: float = Field(
         0.05, ge=0, description="bodies slower than this are not evaded (only kept off)"
     )
+
+
+class CbfParams(_Frozen):
+    """The ``cbf`` baseline: the nominal command through a discrete-time CBF filter.
+
+    docs/baselines-cbf.md gives the formulation. Every barrier is a distance minus a
+    radius; the QP keeps h(x_{k+1}) >= (1 - gamma) h(x_k) for each of them.
+    """
+
+    gamma: float = Field(
+        0.2, gt=0, le=1, description="decay per tick: h(x_{k+1}) >= (1 - gamma) h(x_k)"
+    )
+    lookahead_m: float = Field(
+        0.1, gt=0, description="the constrained point lies this far ahead of the axle"
+    )
+    robot_margin_m: float = Field(0.05, ge=0, description="gap kept to other robots' footprints")
+    person_margin_m: float = Field(0.1, ge=0, description="gap kept to people's footprints")
+    obstacle_margin_m: float = Field(
+        0.02, ge=0, description="gap kept between the footprint and static obstacles"
+    )
+    boundary_margin_m: float = Field(
+        0.02, ge=0, description="the centre stays this far inside the workspace bounds"
+    )
+    weight_v: float = Field(1.0, gt=0, description="W on (v - v_nom)^2, 1/(m/s)^2")
+    weight_w: float = Field(0.05, gt=0, description="W on (w - w_nom)^2, 1/(rad/s)^2")
+    robots: bool = Field(True, description="a barrier per sensed robot")
+    people: bool = Field(True, description="a barrier per sensed person")
+    obstacles: bool = Field(True, description="a barrier per static obstacle near the robot")
+    boundary: bool = Field(True, description="a barrier per side of the workspace bounds")
+    obstacle_range_m: float = Field(
+        1.0, gt=0, description="static obstacles within this of the look-ahead point get one"
+    )
+    max_bodies: int = Field(8, ge=1, le=64, description="barrier slots for the nearest bodies")
+    max_obstacles: int = Field(
+        8, ge=1, le=64, description="barrier slots for the nearest static obstacles"
+    )
+    reverse: bool = Field(True, description="the filter may drive backwards (v >= -v_max)")
+    max_iter: int = Field(4000, ge=10, le=100_000, description="OSQP iteration cap per solve")
+    eps: float = Field(1e-7, gt=0, lt=1e-2, description="OSQP absolute and relative tolerance")
 
 
 class HumanTimelineRow(_Frozen):

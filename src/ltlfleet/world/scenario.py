@@ -22,6 +22,7 @@ from ltlfleet.geometry import Point
 from ltlfleet.limits import DEFAULT_BUDGETS, Budgets
 from ltlfleet.logic import Formula, parse
 from ltlfleet.world.config import (
+    CbfParams,
     HumanInputSpec,
     LocalCommParams,
     MicParams,
@@ -66,6 +67,7 @@ class Scenario(_Frozen):
     local_comm: LocalCommParams = Field(default_factory=lambda: LocalCommParams.model_validate({}))
     mic: MicParams = Field(default_factory=lambda: MicParams.model_validate({}))
     shield: ShieldParams = Field(default_factory=lambda: ShieldParams.model_validate({}))
+    cbf: CbfParams = Field(default_factory=lambda: CbfParams.model_validate({}))
     human_inputs: list[HumanInputSpec] = Field(default_factory=list)
     runtime: RuntimeParams = Field(default_factory=lambda: RuntimeParams.model_validate({}))
     gamma: float = Field(10.0, gt=0, description="suffix weight of the plan cost")

@@ -18,7 +18,8 @@ The contract
 * :class:`AgentContext` -- fixed for the run: robot name and index, input bounds,
   footprint and sensing radii, its compiled ``Task`` (``ltlfleet.planning``), the
   ``Workspace`` and ``TransitionSystem``, region centres, ``dt_s``, ``gamma`` and the
-  typed parameter models (``nominal``, ``mpc``, ``local_comm``, ``mic``, ``shield``),
+  typed parameter models (``nominal``, ``mpc``, ``local_comm``, ``mic``, ``shield``,
+  ``cbf``),
   and the ``HumanInputSpec`` entries that name this robot.
 * :class:`Observation` -- this tick: ``time_s``, the robot's ``pose``, ``last_command``,
   current ``region`` (index or None), its tracked Büchi set ``buchi``, its
@@ -43,7 +44,8 @@ once per robot): ``StrategyFactory = Callable[[AgentContext], Strategy[Any]]``.
 Registries (name -> ``"module:attribute"``, imported lazily so that e.g. CasADi is
 only loaded when the MPC is used):
 
-* :data:`STRATEGIES` -- ``"nominal"``, ``"local-comm"``, ``"comm-free"``; each module
+* :data:`STRATEGIES` -- ``"nominal"``, ``"local-comm"``, ``"comm-free"`` and the
+  ``"cbf"`` baseline (docs/baselines-cbf.md); each module
   defines ``make(ctx) -> Strategy``. Add one with a one-line edit.
 * :data:`WRAPPERS` -- ``"mic"``: ``wrap(inner: Strategy, ctx) -> Strategy``, applied
   by the runner to every robot that a ``human_inputs`` entry names.
@@ -71,6 +73,7 @@ from ltlfleet.sim.events import Event, EventKind
 from ltlfleet.sim.sensing import SensedDisc
 from ltlfleet.world import TransitionSystem, Workspace
 from ltlfleet.world.config import (
+    CbfParams,
     HumanInputSpec,
     LocalCommParams,
     MicParams,
@@ -145,6 +148,7 @@ class AgentContext:
     human_inputs: tuple[HumanInputSpec, ...] = ()
     seed: int = 0  # the run's seed; a strategy that samples derives its generators from it
     shield: ShieldParams = field(default_factory=lambda: ShieldParams.model_validate({}))
+    cbf: CbfParams = field(default_factory=lambda: CbfParams.model_validate({}))
 
 
 @dataclass(frozen=True, slots=True)
@@ -219,6 +223,7 @@ STRATEGIES: dict[str, str] = {
     "nominal": "ltlfleet.runtime.strategies.nominal:make",
     "local-comm": "ltlfleet.runtime.strategies.local_comm:make",
     "comm-free": "ltlfleet.runtime.strategies.comm_free:make",
+    "cbf": "ltlfleet.runtime.strategies.cbf:make",
 }
 
 WRAPPERS: dict[str, str] = {

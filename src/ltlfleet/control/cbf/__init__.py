@@ -6,6 +6,13 @@
 and evasive rollouts); the two can be stacked (``cbf+shield`` in ``ltlfleet eval``).
 """
 
-from ltlfleet.control.cbf.barriers import Barriers, CbfMap, barriers, cbf_map, lookahead_point, n_rows
+from ltlfleet.control.cbf.barriers import (
+    Barriers,
+    CbfMap,
+    barriers,
+    cbf_map,
+    lookahead_point,
+    n_rows,
+)
 
 __all__ = ["Barriers", "CbfMap", "barriers", "cbf_map", "lookahead_point", "n_rows"]

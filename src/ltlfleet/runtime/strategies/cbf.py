@@ -24,7 +24,7 @@ leads to a replan, as under ``nominal``). The OSQP problem is set up once per ro
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ltlfleet.control.cbf.barriers import CbfMap, barriers, cbf_map, n_rows
 from ltlfleet.control.cbf.qp import CbfQp, build_qp
@@ -70,7 +70,7 @@ class CbfStrategy:
 
     cbf: CbfMap
     qp: CbfQp
-    nominal: NominalStrategy = NominalStrategy()
+    nominal: NominalStrategy = field(default_factory=NominalStrategy)
     channels: tuple[str, ...] = ()
 
     def initial_memory(self) -> NominalMemory:

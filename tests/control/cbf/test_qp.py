@@ -96,3 +96,11 @@ def test_obstacles_and_bounds_get_rows_and_infeasible_problems_are_reported() ->
     person = MovingDisc(0.5 + 0.1 + 0.55, 0.5, 0.25, -1.0, 0.0)
     res = qp.solve(barriers(m, Pose(0.5, 0.5, 0.0), (), (person,)), Command(0.3), (0.0, 0.0), 0.0)
     assert res.command is None and "infeasible" in res.status
+
+
+def test_without_osqp_the_message_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:
+    from ltlfleet.errors import ScenarioError
+
+    monkeypatch.setitem(__import__("sys").modules, "osqp", None)  # import osqp now fails
+    with pytest.raises(ScenarioError, match=r"pip install 'ltlfleet\[baselines\]'"):
+        build_qp(4, CbfParams())

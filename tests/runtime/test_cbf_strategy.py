@@ -6,9 +6,10 @@ each robot sensed and decided; the check recomputes every barrier -- written her
 again, independently of ``control/cbf`` -- on the *simulated* states of consecutive
 ticks and asserts
 
-    h(x_{k+1}) >= (1 - gamma) h(x_k) - arc_tol - e_k
+    h(x_{k+1}) >= h(x_k) - gamma max(h(x_k), 0) - arc_tol - e_k
 
-whenever the QP was feasible. ``arc_tol`` bounds the gap between the exact unicycle arc
+(the condition (1 - gamma) h where h >= 0, "no deeper" inside the margin) whenever the
+QP was feasible. ``arc_tol`` bounds the gap between the exact unicycle arc
 and the Euler step the constraints are linearised on (0.5 dt^2 (v w + l w^2) at the
 input bounds); ``e_k`` is how far the other body moved from where its sensed velocity
 predicted (h is 1-Lipschitz in its centre): 0 for static obstacles and the bounds.
@@ -119,7 +120,7 @@ def _barrier_checks(family: str, index: int, strategy: str) -> tuple[int, int, f
                 if h0 > 0.3:
                     continue  # far from the set: nothing to learn here
                 near += 1
-                miss = (1.0 - p.gamma) * h0 - arc_tol - err - h1
+                miss = h0 - p.gamma * max(h0, 0.0) - arc_tol - err - h1
                 if miss > 0.0:
                     bad += 1
                     worst = max(worst, miss)

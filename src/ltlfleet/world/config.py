@@ -177,11 +177,12 @@ class CbfParams(_Frozen):
     """The cbf baseline: the nominal command through a discrete-time CBF safety filter.
 
     docs/baselines-cbf.md gives the formulation. Every barrier is a distance minus a
-    radius; the QP keeps h(x_{k+1}) >= (1 - gamma) h(x_k) for each of them.
+    radius; the QP keeps h(x_{k+1}) >= (1 - gamma) h(x_k) for each of them (no deeper,
+    h(x_{k+1}) >= h(x_k), where h < 0).
     """
 
     gamma: float = Field(
-        0.2, gt=0, le=1, description="decay per tick: h(x_{k+1}) >= (1 - gamma) h(x_k)"
+        0.2, gt=0, le=1, description="decay per tick where h >= 0: h(x_{k+1}) >= (1 - gamma) h(x_k)"
     )
     lookahead_m: float = Field(
         0.1, gt=0, description="the constrained point lies this far ahead of the axle"

@@ -79,7 +79,8 @@ def test_a_binding_barrier_is_kept_exactly_and_the_next_state_satisfies_it() -> 
         c1 = (c0[0] + DT * people[0].vx_mps, c0[1] + DT * people[0].vy_mps)
         r = 0.15 + 0.25 + 0.1 + 0.1
         h0, h1 = math.dist(q0, c0) - r, math.dist(q1, c1) - r
-        assert h1 >= (1 - m.params.gamma) * h0 - 0.5 * DT * DT * (0.35 * 1.5 + 0.1 * 2.25)
+        arc = 0.5 * DT * DT * (0.35 * 1.5 + 0.1 * 2.25)
+        assert h1 >= h0 - m.params.gamma * max(h0, 0.0) - arc
     assert changed > 40  # the filter did act
 
 

@@ -12,9 +12,12 @@ O(dt^2 w (v + l w))). Every barrier is a distance from q minus a radius,
 
 so h >= 0 keeps the footprint that far off the set: the centre is within ``l`` of q.
 The discrete-time CBF condition h(x_{k+1}) >= (1 - gamma) h(x_k) (Agrawal and Sreenath
-2017) is linearised at x_k:
+2017) is kept where h >= 0; inside the margin (h < 0, e.g. after someone else's command
+put the robot there) it is relaxed to h(x_{k+1}) >= h(x_k) -- no deeper -- because the
+rate gamma |h| of recovery is often beyond a slow-turning robot. Both read
+h(x_{k+1}) >= h(x_k) - gamma max(h(x_k), 0), linearised at x_k:
 
-    dt grad_h . (J u - v_set) >= -gamma h,
+    dt grad_h . (J u - v_set) >= -gamma max(h, 0),
 
 with v_set the set's sensed velocity (a person or robot is predicted to move on at it;
 static obstacles and the bounds have none). A distance to a convex set is convex, so
@@ -131,7 +134,7 @@ def barriers(
     labels = [""] * n_rows(p)
     for k, (grad, h, speed, label) in slotted:
         a[k] = m.dt_s * (grad @ jac)
-        b[k] = -p.gamma * h + m.dt_s * speed
+        b[k] = -p.gamma * max(h, 0.0) + m.dt_s * speed  # inside the margin: no deeper
         h_now[k] = h
         labels[k] = label
     return Barriers(a, b, h_now, tuple(labels))

@@ -6,7 +6,8 @@ command ``u_nom`` then goes through the QP of :mod:`ltlfleet.control.cbf`:
 
     minimise ||u - u_nom||_W^2  subject to  h_j(x_{k+1}) >= (1 - gamma) h_j(x_k)
 
-for every sensed robot and person (predicted at its sensed velocity), the static
+(no deeper, h_j(x_{k+1}) >= h_j(x_k), where h_j < 0 already) for every sensed robot
+and person (predicted at its sensed velocity), the static
 obstacles near the robot, the four sides of the workspace bounds, and the input bounds
 (|v| <= v_max, or v >= 0 without ``reverse``; the speeds the acceleration bound allows
 this tick; |w| <= w_max). docs/baselines-cbf.md has the formulation and its limits.

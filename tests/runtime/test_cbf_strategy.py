@@ -154,3 +154,24 @@ def test_the_barrier_condition_holds_at_every_step_of_closed_loop_runs() -> None
 def test_without_the_filter_the_same_check_fails() -> None:
     bad = sum(_barrier_checks(family, index, "nominal")[1] for family, index in CASES[:2])
     assert bad > 0
+
+
+def _head_on(pass_turn_radps: float) -> Any:
+    from importlib.resources import files
+
+    import yaml
+
+    data = yaml.safe_load(files("ltlfleet.data").joinpath("exp1_local_comm.yaml").read_text())
+    data.update(strategy="cbf", shield=False, cbf={"pass_turn_radps": pass_turn_radps})
+    return run_scenario(scenario_from_dict(data), duration_s=40.0)
+
+
+def test_keep_right_lets_robots_that_meet_head_on_pass() -> None:
+    # the paper's first experiment: two robots swap sides along one row
+    frozen, passing = _head_on(0.0), _head_on(0.35)
+    for result in (frozen, passing):
+        assert result.collisions == 0
+    x = passing.trace.robots[:, :, 0]
+    assert (x[-1, 0] < x[-1, 1]) and (x[0, 0] > x[0, 1])  # they got past each other
+    x = frozen.trace.robots[:, :, 0]
+    assert x[-1, 0] > x[-1, 1]  # without it they stop face to face

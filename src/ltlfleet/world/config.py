@@ -209,6 +209,11 @@ class CbfParams(_Frozen):
         8, ge=1, le=64, description="barrier slots for the nearest static obstacles"
     )
     reverse: bool = Field(True, description="the filter may drive backwards (v >= -v_max)")
+    pass_turn_radps: float = Field(
+        0.35, ge=0, description="with a body ahead within pass_gap_m of its barrier, the QP "
+        "aims at w_nom minus this (keep right: breaks head-on deadlocks; 0: off)"
+    )
+    pass_gap_m: float = Field(0.15, ge=0, description="barrier value below which keep-right acts")
     max_iter: int = Field(4000, ge=10, le=100_000, description="OSQP iteration cap per solve")
     eps: float = Field(1e-7, gt=0, lt=1e-2, description="OSQP absolute and relative tolerance")
 

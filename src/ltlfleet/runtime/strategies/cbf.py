@@ -25,9 +25,10 @@ leads to a replan, as under ``nominal``). The OSQP problem is set up once per ro
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
-from ltlfleet.control.cbf.barriers import CbfMap, barriers, cbf_map, n_rows
+from ltlfleet.control.cbf.barriers import CbfMap, barriers, cbf_map, lookahead_point, n_rows
 from ltlfleet.control.cbf.qp import CbfQp, build_qp
 from ltlfleet.dynamics import Command, limit_acceleration, speed_window
 from ltlfleet.geometry import MovingDisc
@@ -53,7 +54,10 @@ def filter_command(
     if not m.params.reverse:
         lo, hi = max(lo, 0.0), max(hi, 0.0)
     rows = barriers(m, obs.pose, _discs(obs.robots), _discs(obs.people))
-    res = qp.solve(rows, u_nom, (lo, hi), bounds.w_max_radps)
+    target = u_nom
+    if m.params.pass_turn_radps > 0.0 and _body_ahead(m, obs):
+        target = Command(bounds.v_max_mps, u_nom.w_radps - m.params.pass_turn_radps)
+    res = qp.solve(rows, target, (lo, hi), bounds.w_max_radps)
     if res.command is not None:
         return res.command, None
     brake = limit_acceleration(obs.last_command, Command(), bounds, dt)
@@ -63,6 +67,20 @@ def filter_command(
         f"(least h {rows.h[worst]:.3f} m, {rows.labels[worst] or 'none'}): braking"
     )
     return brake, Event("solver_failure", detail)
+
+
+def _body_ahead(m: CbfMap, obs: Observation) -> bool:
+    """Whether a sensed body in front of the robot is within ``pass_gap_m`` of its barrier."""
+    p, pose = m.params, obs.pose
+    qx, qy = lookahead_point(pose, p.lookahead_m)
+    ex, ey = math.cos(pose.theta_rad), math.sin(pose.theta_rad)
+    for d in (*obs.robots, *obs.people):
+        dx, dy = d.position.x_m - pose.x_m, d.position.y_m - pose.y_m
+        margin = p.robot_margin_m if d.kind == "robot" else p.person_margin_m
+        reach = m.radius_m + d.radius_m + margin + p.lookahead_m + p.pass_gap_m
+        if dx * ex + dy * ey > 0.0 and math.hypot(d.position.x_m - qx, d.position.y_m - qy) < reach:
+            return True
+    return False
 
 
 @dataclass(frozen=True, slots=True, eq=False)

@@ -12,6 +12,11 @@ obstacles near the robot, the four sides of the workspace bounds, and the input 
 (|v| <= v_max, or v >= 0 without ``reverse``; the speeds the acceleration bound allows
 this tick; |w| <= w_max). docs/baselines-cbf.md has the formulation and its limits.
 
+Keep right: while a sensed body ahead is within ``pass_gap_m`` of its barrier, the
+QP's target is (v_max, w_nom - ``pass_turn_radps``) instead of u_nom, so two robots
+that meet head-on veer to their own right and pass instead of braking face to face
+(:func:`_body_ahead`); only the objective changes, never a constraint.
+
 When the QP is infeasible or OSQP fails, the robot brakes (speed toward 0 at
 ``a_max_mps2``, w = 0; at once without a bound) and the strategy records a
 ``solver_failure`` event -- one per failed solve, so ``event_counts["solver_failure"]``

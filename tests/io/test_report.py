@@ -14,7 +14,8 @@ ROBOT_KEYS = {
     "visits", "replans",
     "min_dist_robot_m", "min_dist_human_m", "min_dist_obstacle_m", "max_abs_v", "max_abs_w",
     "trap_entries", "collisions", "collisions_by_kind", "collisions_at_fault",
-    "collisions_passive", "stalled_s", "event_counts", "initial_plan", "visit_word",
+    "collisions_passive", "stalled_s", "collisions_at_fault_by_kind", "first_cycle_s",
+    "solver_failures", "tree_failures", "event_counts", "initial_plan", "visit_word",
 }  # fmt: skip
 
 
@@ -50,12 +51,28 @@ def test_report_has_the_documented_keys_and_values(tmp_path: Path) -> None:
     assert set(rep["totals"]) == {"collisions", "collisions_by_kind", "collisions_at_fault",
                                   "collisions_at_fault_parties", "stalled_s_max",
                                   "replans_total", "trap_entries", "all_satisfied",
+                                  "solver_failures", "tree_failures",
                                   "event_counts"}  # fmt: skip
     assert rep["totals"]["collisions_by_kind"] == {"robot": 0, "person": 0, "obstacle": 0}
+    assert r["collisions_at_fault_by_kind"] == {"robot": 0, "person": 0, "obstacle": 0}
+    assert r["solver_failures"] == r["tree_failures"] == 0  # nominal: no MPC, no tree
+    _check_first_cycle(res, r)
     assert r["stalled_s"] < 20  # it drives its cycle: never long without progress
     path = write_report(rep, tmp_path / "deep" / "report.json")
     text = path.read_text()
     assert json.loads(text) == rep and text == report_json(rep) and text.endswith("}\n")
+
+
+def _check_first_cycle(res: object, r: dict[str, object]) -> None:
+    """At first_cycle_s the robot has just entered R3 or R7 (its accepting regions), with
+    both visited before: the 3x3 grid's cells read off the trace, independently of metrics."""
+    t = r["first_cycle_s"]
+    assert isinstance(t, float) and 0 < t <= 60
+    trace = res.trace  # type: ignore[attr-defined]
+    cells = [int(y) * 3 + int(x) + 1 for x, y in trace.robots[:, 0, :2]]  # R1..R9, row by row
+    k = int(abs(trace.times_s - t).argmin())
+    assert cells[k] in (3, 7) and cells[k - 2] != cells[k]  # it entered it at about t
+    assert {3, 7} <= set(cells[:k])  # both targets visited before: a whole cycle done
 
 
 def test_infinite_and_tiny_numbers_are_written_safely() -> None:

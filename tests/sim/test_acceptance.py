@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from ltlfleet.automata.translate import translate
 from ltlfleet.logic import parse
 from ltlfleet.planning import Task, compile_task
-from ltlfleet.sim.acceptance import accepting_visits
+from ltlfleet.sim.acceptance import accepting_visits, first_cycle_index, live_counts
 from ltlfleet.world.grid import grid_workspace
 from ltlfleet.world.transition_system import transition_system
 
@@ -65,6 +65,33 @@ def brute_force(task: Task, word: Sequence[int]) -> int:
 def test_dp_equals_exhaustive_search_over_runs(formula: str, word: list[int]) -> None:
     task = _task(formula)
     assert accepting_visits(task, word) == brute_force(task, word)
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    formula=st.sampled_from(FORMULAS),
+    word=st.lists(st.integers(0, 5), min_size=1, max_size=8),
+)
+def test_first_cycle_index_is_the_first_prefix_with_a_cycle(formula: str, word: list[int]) -> None:
+    """first_cycle_index (first_cycle_s of the report) against exhaustive search on every
+    prefix: the first k at which one live run on word[:k+1] has 2 accepting visits."""
+    task = _task(formula)
+    counts = [brute_force(task, word[: k + 1]) for k in range(len(word))]
+    assert list(live_counts(task, word)) == counts
+    expected = next((k for k, c in enumerate(counts) if c >= 2), None)
+    assert first_cycle_index(task, word) == expected
+
+
+def test_first_cycle_of_gf_a_and_gf_b() -> None:
+    """GF a && GF b (a on R1, R2; b on R3, R6): the cycle closes at the second accepting visit."""
+    task = _task("G F a && G F b")
+    r1, r3, r4 = 0, 2, 3
+    word = [r4, r1, r4, r3, r4, r1, r3]
+    # a at 1, b at 3 (the first accepting visit), a at 5, b at 6: the first cycle closes
+    assert list(live_counts(task, word)) == [0, 0, 0, 1, 1, 1, 2]
+    assert first_cycle_index(task, word) == 6
+    assert first_cycle_index(task, [r4, r1, r4]) is None  # never reaches b
+    assert first_cycle_index(task, []) is None
 
 
 def test_fg_a_example_of_issue_11() -> None:

@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from ltlfleet.runtime.runner import RunResult
+from ltlfleet.sim.events import TREE_NO_LEAF, TimedEvent
 from ltlfleet.world.scenario import Scenario
 
 __all__ = ["SCHEMA", "build_report", "report_json", "write_report"]
@@ -29,12 +31,21 @@ def _num(x: float) -> float | None:
     return 0.0 if r == 0 else r
 
 
+def _failures(events: Sequence[TimedEvent], robot: str | None = None) -> tuple[int, int]:
+    """(MPC solves that failed, Algorithm 1 trees with no leaf) among ``events`` (of ``robot``)."""
+    mine = [e for e in events if robot is None or e.robot == robot]
+    mpc = sum(1 for e in mine if e.kind == "solver_failure")
+    tree = sum(1 for e in mine if e.kind == "hold" and e.detail.startswith(TREE_NO_LEAF))
+    return mpc, tree
+
+
 def build_report(result: RunResult, scenario: Scenario) -> dict[str, Any]:
     """The report of a run as JSON-ready data (see docs/report.md)."""
     names = result.model.workspace.names
     robots = []
     for i, (stats, spec) in enumerate(zip(result.stats, scenario.robots, strict=True)):
         plan = result.plans[i]
+        mpc_fail, tree_fail = _failures(result.events, stats.name)
         robots.append(
             {
                 "name": stats.name,
@@ -57,6 +68,10 @@ def build_report(result: RunResult, scenario: Scenario) -> dict[str, Any]:
                 "collisions_at_fault": stats.collisions_at_fault,
                 "collisions_passive": stats.collisions_passive,
                 "stalled_s": _num(stats.stalled_s),
+                "collisions_at_fault_by_kind": dict(stats.collisions_at_fault_by_kind),
+                "first_cycle_s": None if stats.first_cycle_s is None else _num(stats.first_cycle_s),
+                "solver_failures": mpc_fail,
+                "tree_failures": tree_fail,
                 "event_counts": dict(stats.event_counts),
                 "initial_plan": {
                     "prefix": [names[r] for r in plan.prefix],
@@ -66,6 +81,7 @@ def build_report(result: RunResult, scenario: Scenario) -> dict[str, Any]:
                 "visit_word": [names[r] for r in stats.visit_word],
             }
         )
+    mpc_total, tree_total = _failures(result.events)
     kinds: dict[str, int] = {}
     for e in result.events:
         kinds[e.kind] = kinds.get(e.kind, 0) + 1
@@ -86,6 +102,8 @@ def build_report(result: RunResult, scenario: Scenario) -> dict[str, Any]:
             "replans_total": sum(s.replans for s in result.stats),
             "trap_entries": sum(s.trap_entries for s in result.stats),
             "all_satisfied": all(s.satisfied for s in result.stats),
+            "solver_failures": mpc_total,
+            "tree_failures": tree_total,
             "event_counts": dict(sorted(kinds.items())),
         },
         "events": [

@@ -18,6 +18,9 @@ What is measured, per robot (docs/report.md has the report schema, version 2):
   otherwise; in a robot-robot contact each robot is judged on its own velocity;
 * ``stalled_s``: the longest time without progress toward the next accepting visit
   (:mod:`ltlfleet.sim.progress`).
+* ``first_cycle_s``: the time of the region entry at which the visit word first had a
+  live run with a completed suffix cycle (:func:`~ltlfleet.sim.acceptance.first_cycle_index`),
+  for a robot that ends the run with ``suffix_cycles >= 1``.
 
 The accumulator is the only mutable object here; what it returns is immutable.
 """
@@ -31,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ltlfleet.runtime.agent import TimedEvent
-from ltlfleet.sim.acceptance import accepting_visits
+from ltlfleet.sim.acceptance import accepting_visits, first_cycle_index
 from ltlfleet.sim.collisions import (
     CLOSING_EPS_MPS,
     StepGeometry,
@@ -71,6 +74,8 @@ class RobotStats:
     collisions_at_fault: int = 0
     collisions_passive: int = 0
     stalled_s: float = 0.0
+    collisions_at_fault_by_kind: tuple[tuple[str, int], ...] = tuple((k, 0) for k in KINDS)
+    first_cycle_s: float | None = None  # when the first suffix cycle was completed
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,6 +103,7 @@ class MetricsAccumulator:
         self.max_v = np.zeros(n)
         self.max_w = np.zeros(n)
         self.words: list[list[int]] = [[] if r.region is None else [r.region] for r in world.robots]
+        self._word_times: list[list[float]] = [[0.0] * len(w) for w in self.words]
         self.trap_entries = np.zeros(n, dtype=np.int64)
         self._tasks = [r.task for r in model.robots]
         self._visit_times: list[list[float]] = [[] for _ in range(n)]
@@ -107,6 +113,7 @@ class MetricsAccumulator:
         self.robot_collisions = np.zeros(n, dtype=np.int64)
         self.by_kind = np.zeros((n, len(KINDS)), dtype=np.int64)
         self.at_fault = np.zeros(n, dtype=np.int64)
+        self.at_fault_kind = np.zeros((n, len(KINDS)), dtype=np.int64)
         self.passive = np.zeros(n, dtype=np.int64)
         self.team_kind: Counter[str] = Counter()
         self.team_at_fault = 0
@@ -184,6 +191,7 @@ class MetricsAccumulator:
             self.by_kind[i, k] += 1
             if i in faulty:
                 self.at_fault[i] += 1
+                self.at_fault_kind[i, k] += 1
             else:
                 self.passive[i] += 1
         if faulty:
@@ -213,6 +221,7 @@ class MetricsAccumulator:
         np.maximum(self.max_w, w, out=self.max_w)
         for i, region in outcome.entered:
             self.words[i].append(region)
+            self._word_times[i].append(world.time_s)
             if self._tasks[i].potential(region, world.robots[i].buchi) == 0.0:
                 self._visit_times[i].append(world.time_s)  # progress: an accepting visit
         events: list[TimedEvent] = []
@@ -229,6 +238,11 @@ class MetricsAccumulator:
             self.team_at_fault,
             int(self.at_fault.sum()),
         )
+
+    def _first_cycle_s(self, i: int) -> float | None:
+        """When robot ``i`` entered the region that completed its first suffix cycle."""
+        k = first_cycle_index(self._tasks[i], self.words[i])
+        return None if k is None else self._word_times[i][k]
 
     def finish(
         self, laps: Sequence[int], replans: Sequence[int], events: Sequence[TimedEvent]
@@ -271,6 +285,10 @@ class MetricsAccumulator:
                     collisions_at_fault=int(self.at_fault[i]),
                     collisions_passive=int(self.passive[i]),
                     stalled_s=stalled,
+                    collisions_at_fault_by_kind=tuple(
+                        (k, int(self.at_fault_kind[i, j])) for j, k in enumerate(KINDS)
+                    ),
+                    first_cycle_s=self._first_cycle_s(i) if cycles >= 1 else None,
                 )
             )
         return tuple(out)

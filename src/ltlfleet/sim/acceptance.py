@@ -18,17 +18,19 @@ count here is 0 and the task is not reported satisfied.
 
 The programme keeps, per Büchi state ``b``, the best count of a run ending in ``b``:
 ``best'[b'] = max(best[b] : b' in succ(b, w_k)) + [ (w_k, b') self-reachable ]``.
-It costs O(|word| * |edges of the automaton|).
+It costs O(|word| * |edges of the automaton|). :func:`first_cycle_index` runs the same
+programme once and reports the first prefix of the word on which the count reaches 2
+(one completed suffix cycle): the entry that ``first_cycle_s`` of the report times.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 
 from ltlfleet.planning import Task
 
-__all__ = ["accepting_visits"]
+__all__ = ["accepting_visits", "first_cycle_index", "live_counts"]
 
 _NONE = -1  # no run ends in this state
 
@@ -37,15 +39,19 @@ def _bonus(task: Task, region: int, b: int) -> int:
     return 1 if bool(task.self_reachable[task.state(region, b)]) else 0
 
 
-def accepting_visits(task: Task, word: Sequence[int]) -> int:
-    """Max accepting visits of a single live run of ``task``'s automaton on ``word``."""
+def live_counts(task: Task, word: Sequence[int]) -> Iterator[int]:
+    """For each prefix ``word[:k + 1]``, the max accepting visits of a single live run on it.
+
+    One pass of the programme; the last value is :func:`accepting_visits` of the word.
+    """
     if not word:
-        return 0
+        return
     nb = task.num_buchi
     best = [_NONE] * nb
     first = word[0]
     for b in task.initial_buchi(first):
         best[b] = _bonus(task, first, b)
+    yield _live_max(task, first, best)
     for region in word[1:]:
         row = task.succ[int(task.mask_id[region])]
         nxt = [_NONE] * nb
@@ -57,10 +63,32 @@ def accepting_visits(task: Task, word: Sequence[int]) -> int:
                 if c > nxt[b2]:
                     nxt[b2] = c
         best = nxt
-    last = word[-1]
+        yield _live_max(task, region, best)
+
+
+def _live_max(task: Task, last: int, best: list[int]) -> int:
     live = [
         c
         for b, c in enumerate(best)
         if c != _NONE and math.isfinite(float(task.values[task.state(last, b)]))
     ]
     return max(live, default=0)
+
+
+def accepting_visits(task: Task, word: Sequence[int]) -> int:
+    """Max accepting visits of a single live run of ``task``'s automaton on ``word``."""
+    counts = list(live_counts(task, word))
+    return counts[-1] if counts else 0
+
+
+def first_cycle_index(task: Task, word: Sequence[int]) -> int | None:
+    """The smallest ``k`` with ``accepting_visits(task, word[:k + 1]) >= 2``, or None.
+
+    The entry at which the robot would first have been reported with a completed suffix
+    cycle (``suffix_cycles >= 1``) had the run ended there; ``first_cycle_s`` of the report
+    is the time of that entry.
+    """
+    for k, count in enumerate(live_counts(task, word)):
+        if count >= 2:
+            return k
+    return None

@@ -9,7 +9,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-__all__ = ["Event", "EventKind", "TimedEvent"]
+__all__ = ["TREE_NO_LEAF", "Event", "EventKind", "TimedEvent"]
+
+# How a ``hold`` event's detail starts when Algorithm 1's local tree found no leaf within
+# its sample budget (local-comm): the report counts these as ``tree_failures``.
+TREE_NO_LEAF = "Algorithm 1: no leaf"
 
 EventKind = Literal[
     "replan",

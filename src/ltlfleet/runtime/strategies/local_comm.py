@@ -62,6 +62,7 @@ from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observati
 from ltlfleet.runtime.strategies import local_comm_exchange as exchange
 from ltlfleet.runtime.strategies.local_comm_exchange import CHANNEL
 from ltlfleet.runtime.strategies.nominal import lost_event, task_lost
+from ltlfleet.sim.events import TREE_NO_LEAF
 from ltlfleet.transport import codec
 
 __all__ = ["CHANNEL", "BranchStep", "LocalCommMemory", "LocalCommStrategy", "make"]
@@ -252,7 +253,7 @@ class LocalCommStrategy:
             rj = res.rejected
             why = (f"buchi {rj.empty_buchi}, potential {rj.infinite_potential}, "
                    f"outside {rj.outside}, obstacle {rj.obstacle}, unsafe {rj.unsafe}")
-            evs.append(Event("hold", f"Algorithm 1: no leaf in {res.samples} samples ({why}; "
+            evs.append(Event("hold", f"{TREE_NO_LEAF} in {res.samples} samples ({why}; "
                              f"{len(res.nodes)} nodes)"))
             mem = replace(mem, mode="hold", hold_until_s=obs.time_s + ctx.local_comm.hold_retry_s,
                           waiting=False, branch=(), pending=None)

@@ -23,6 +23,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from ltlfleet.cli._console import table_console
+from ltlfleet.cli._eval_report import add_report_arguments, report_from_records, write_batch_report
 from ltlfleet.cli._options import (
     add_budget_argument,
     budget_overrides,
@@ -97,6 +98,7 @@ def register(subparsers: Any) -> None:
         help="rerun one kept scenario file and print its record",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar or table")
+    add_report_arguments(p)
     add_budget_argument(p)
     p.set_defaults(func=_handler)  # fmt: skip
 
@@ -194,6 +196,9 @@ def replay(path: Path, budgets: dict[str, int] | None = None) -> dict[str, Any]:
 
 
 def _handler(args: argparse.Namespace) -> int:
+    status = report_from_records(args)
+    if status is not None:
+        return status
     if args.replay is not None:
         record = replay(args.replay, budget_overrides(args))
         print(_line(record))
@@ -217,4 +222,7 @@ def _handler(args: argparse.Namespace) -> int:
     print(f"{len(records)} episodes ({errors} failed) in {wall:.1f} s wall, {cpu:.1f} s CPU: "
           f"{rate:.2f} episodes per CPU-minute", file=sys.stderr)  # fmt: skip
     print(f"records: {args.out / 'episodes.jsonl'}")
+    if args.report is not None:
+        source = str(args.out / "episodes.jsonl")
+        print(f"report: {write_batch_report(args.report, records, source)}")
     return 1 if errors else 0

@@ -54,8 +54,9 @@ def report_from_records(args: argparse.Namespace) -> int | None:
         raise ScenarioError("--records FILE needs --report DIR (where to write the report)")
     if args.replay is not None:
         raise ScenarioError("--records does not go with --replay")
-    from ltlfleet.eval.report_files import read_records
+    from ltlfleet.eval.report_files import read_records, records_path
 
     records = read_records(args.records)
-    print(f"report: {write_batch_report(args.report, records, str(args.records))}")
+    source = str(records_path(args.records))
+    print(f"report: {write_batch_report(args.report, records, source)}")
     return 0

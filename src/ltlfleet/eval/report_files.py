@@ -17,7 +17,7 @@ from ltlfleet.errors import FormatError
 from ltlfleet.eval.figures import FIGURES, render_figures
 from ltlfleet.eval.report import parse_records, report_markdown, report_rows
 
-__all__ = ["REPORT_MD", "read_records", "report_files", "write_files"]
+__all__ = ["REPORT_MD", "read_records", "records_path", "report_files", "write_files"]
 
 REPORT_MD = "report.md"
 _DOCS = "docs/evaluation.md"
@@ -42,10 +42,14 @@ def report_files(records: Sequence[dict[str, Any]], source: str) -> dict[str, by
     return {REPORT_MD: md.encode("utf-8"), **render_figures(records, rows)}
 
 
+def records_path(path: Path) -> Path:
+    """``path`` itself, or the ``episodes.jsonl`` in it when it is a batch directory."""
+    return path / "episodes.jsonl" if path.is_dir() else path
+
+
 def read_records(path: Path) -> list[dict[str, Any]]:
     """The records of ``path``: an ``episodes.jsonl`` file or a batch directory holding one."""
-    if path.is_dir():
-        path = path / "episodes.jsonl"
+    path = records_path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:

@@ -126,7 +126,8 @@ def test_markdown_table_cells() -> None:
     lo, hi = (round(100 * x, 1) for x in wilson_interval(3, 4))
     assert lines[6] == (f"| grid | local-comm | 2 | 0 | 4 | 75.0 [{lo:.1f}, {hi:.1f}] | 5.00 | "
                         "5.00 | 10.00 | 0.00 | 1 | 50.0 | 66.0 | 1.00 | 2 | 1 |")  # fmt: skip
-    assert lines[7] == "| corridor | local-comm | 1 | 1 | 0 | - | - | - | - | - | 0 | - | - | - | 0 | 0 |"
+    assert lines[7] == ("| corridor | local-comm | 1 | 1 | 0 | - | - | - | - | - | 0 | - | - | - "
+                        "| 0 | 0 |")  # fmt: skip
     assert all(line.count("|") == 17 for line in lines[4:11])
     assert [f"![{c}]({n})" for n, c in FIGURES] == [x for x in lines if x.startswith("![")]
 

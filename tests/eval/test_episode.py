@@ -40,6 +40,10 @@ def _consistent(rec: dict[str, object]) -> None:
     for r in robots:
         assert r["collisions_at_fault"] + r["collisions_passive"] == r["collisions"]
         assert sum(r["collisions_by_kind"].values()) == r["collisions"]
+        fault = r["collisions_at_fault_by_kind"]
+        assert sum(fault.values()) == r["collisions_at_fault"]
+        assert all(fault[k] <= r["collisions_by_kind"][k] for k in fault)
+        assert (r["first_cycle_s"] is None) == (r["suffix_cycles"] == 0)
         assert r["satisfied"] == (r["suffix_cycles"] >= 1 and r["trap_entries"] == 0)
 
 

@@ -55,6 +55,7 @@ def test_robot_robot_contact_fault_is_judged_on_each_robots_own_velocity() -> No
     acc, details = _observe(model, _world([(1.0, 1.5, 0.0, 0.3), (1.25, 1.5, 0.0, 0.0)], []))
     assert details == ["with robot r1; at fault: r0"]
     assert list(acc.at_fault) == [1, 0] and list(acc.passive) == [0, 1]
+    assert acc.at_fault_kind.tolist() == [[1, 0, 0], [0, 0, 0]]  # by KINDS: robot, person, obst
     t = acc.totals()
     assert dict(t.by_kind)["robot"] == 1 and t.at_fault == 1 and t.at_fault_parties == 1
     # head-on: both at fault -- one contact in the totals, two faulty parties
@@ -62,6 +63,7 @@ def test_robot_robot_contact_fault_is_judged_on_each_robots_own_velocity() -> No
     assert details == ["with robot r1; at fault: r0, r1"]
     assert acc.collisions == 1 and acc.totals().at_fault == 1
     assert acc.totals().at_fault_parties == 2
+    assert acc.at_fault_kind.tolist() == [[1, 0, 0], [1, 0, 0]]
     # r1 backs away (reversing) while r0 pushes: only r0 at fault
     acc, _ = _observe(model, _world([(1.0, 1.5, 0.0, 0.3), (1.25, 1.5, np.pi, -0.2)], []))
     assert list(acc.at_fault) == [1, 0]
@@ -78,6 +80,7 @@ def test_person_walking_into_a_still_robot_is_a_passive_contact() -> None:
     acc, _ = _observe(model, _world([(1.5, 1.5, 0.0, 0.1)], [(1.8, 1.5, 0.0, 0.0)]))
     assert acc.at_fault[0] == 1 and dict(acc.totals().by_kind) == {
         "robot": 0, "person": 1, "obstacle": 0}  # fmt: skip
+    assert acc.at_fault_kind.tolist() == [[0, 1, 0]]
 
 
 def test_obstacle_and_leaving_the_workspace_are_obstacle_contacts() -> None:
@@ -87,6 +90,7 @@ def test_obstacle_and_leaving_the_workspace_are_obstacle_contacts() -> None:
     acc, details = _observe(model, _world([(0.5, -0.01, -np.pi / 2, 0.2)], []))  # out
     assert details == ["with the workspace boundary (left it); at fault: r0"]
     assert dict(acc.totals().by_kind)["obstacle"] == 1
+    assert acc.at_fault_kind.tolist() == [[0, 0, 1]]
 
 
 def test_remaining_cost_falls_while_driving_toward_the_next_region() -> None:

@@ -81,3 +81,19 @@ def test_infinite_and_tiny_numbers_are_written_safely() -> None:
     assert _num(float("inf")) is None and _num(float("nan")) is None
     assert _num(-1e-9) == 0.0 and str(_num(-1e-9)) == "0.0"
     assert _num(0.1234567891) == 0.123457
+
+
+def test_solver_and_tree_failures_are_counted_from_events() -> None:
+    from ltlfleet.io.report import _failures
+    from ltlfleet.sim.events import TREE_NO_LEAF, TimedEvent
+
+    events = (
+        TimedEvent(1.0, "a", "solver_failure", "failed: ipopt: Infeasible_Problem_Detected"),
+        TimedEvent(1.1, "a", "solver_failure", "failed: x"),
+        TimedEvent(2.0, "b", "hold", f"{TREE_NO_LEAF} in 1 samples (...)"),
+        TimedEvent(2.5, "b", "hold", "plan around the conflict infeasible: waiting"),
+        TimedEvent(3.0, "b", "mpc_activation", "#1"),
+    )
+    assert _failures(events, "a") == (2, 0)
+    assert _failures(events, "b") == (0, 1)
+    assert _failures(events) == (2, 1)

@@ -202,6 +202,13 @@ def test_no_leaf_means_hold_and_retry_never_a_crash() -> None:
     assert holds, "a one-sample tree should fail at least once"
     assert len({e.time_s for e in holds}) >= 2  # retried, not given up
     assert res.collisions == 0
+    # the report counts each of them as a tree failure (docs/report.md)
+    from ltlfleet.io.report import build_report
+
+    rep = build_report(res, starved)
+    assert rep["totals"]["tree_failures"] == len(holds) >= 2
+    assert sum(r["tree_failures"] for r in rep["robots"]) == len(holds)
+    assert rep["totals"]["solver_failures"] == 0  # local-comm runs no MPC
 
 
 def test_upcoming_regions_follow_prefix_then_cycle() -> None:

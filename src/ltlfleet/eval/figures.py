@@ -58,6 +58,15 @@ def _colour(variants: Sequence[str], v: str) -> str:
     return _COLOURS[list(variants).index(v) % len(_COLOURS)]
 
 
+def _label(ax: Axes, x: str, y: str, title: str, ylim: tuple[float, float] | None) -> None:
+    ax.set_xlabel(x)
+    ax.set_ylabel(y)
+    if ylim is not None:
+        ax.set_ylim(*ylim)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+
+
 def _success_figure(records: Sequence[dict[str, Any]], variants: Sequence[str]) -> bytes:
     fig, ax = _figure(6.5, 4.0)
     data = success_by_people(records)
@@ -74,11 +83,8 @@ def _success_figure(records: Sequence[dict[str, Any]], variants: Sequence[str]) 
         ax.errorbar(xs, ys, yerr=err, marker="o", capsize=3, label=v, color=_colour(variants, v))
     people = sorted({p for d in data.values() for p in d})
     ax.set_xticks(people)
-    ax.set_xlabel("people in the episode")
-    ax.set_ylabel("robots satisfied (%)")
-    ax.set_ylim(-3, 103)
-    ax.set_title("Success rate vs number of people (95% Wilson intervals)")
-    ax.grid(True, alpha=0.3)
+    _label(ax, "people in the episode", "robots satisfied (%)",
+           "Success rate vs number of people (95% Wilson intervals)", (-3, 103))  # fmt: skip
     ax.legend(title="strategy", fontsize=8)
     return _png(fig)
 
@@ -96,11 +102,8 @@ def _ecdf_figure(records: Sequence[dict[str, Any]], variants: Sequence[str]) -> 
         ys = [k / len(robots) for k in range(len(times) + 1)]
         ax.step([0.0, *times, end], [*ys, ys[-1]], where="post", color=_colour(variants, v),
                 label=f"{v} ({len(times)}/{len(robots)})")  # fmt: skip
-    ax.set_xlabel("time to first suffix cycle (s)")
-    ax.set_ylabel("fraction of robots")
-    ax.set_ylim(-0.02, 1.02)
-    ax.set_title("Time to first suffix cycle, all families (ECDF)")
-    ax.grid(True, alpha=0.3)
+    _label(ax, "time to first suffix cycle (s)", "fraction of robots",
+           "Time to first suffix cycle, all families (ECDF)", (-0.02, 1.02))  # fmt: skip
     ax.legend(title="strategy (robots with a cycle)", fontsize=8)
     return _png(fig)
 
@@ -138,10 +141,8 @@ def _contacts_figure(rows: Sequence[dict[str, Any]], variants: Sequence[str]) ->
         ax.bar(xs, passive, width, bottom=fault, color=c, alpha=0.45, hatch="//", edgecolor=c)
     ax.set_xticks(range(len(families)))
     ax.set_xticklabels(["all families" if f == ALL_FAMILIES else f for f in families])
-    ax.set_xlabel("family")
-    ax.set_ylabel("contacts per robot-hour")
-    ax.set_title("Contacts with people and robots per robot-hour (at fault / passive)")
-    ax.grid(True, axis="y", alpha=0.3)
+    _label(ax, "family", "contacts per robot-hour",
+           "Contacts with people and robots per robot-hour (at fault / passive)", None)  # fmt: skip
     ax.legend(handles=_contact_legend(variants), fontsize=8)
     return _png(fig)
 

@@ -199,3 +199,14 @@ def test_unwritable_report_dir_exit_2(tmp_path: Path, capsys: pytest.CaptureFixt
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "cannot write the report" in err
     assert blocker.read_text(encoding="utf-8") == "a file, not a directory"
+
+
+def test_write_files_is_all_or_nothing(tmp_path: Path) -> None:
+    from ltlfleet.eval.report_files import write_files
+
+    out = tmp_path / "d"
+    with pytest.raises(FormatError, match="cannot write the report"):
+        write_files(out, {"a.md": b"x", "missing/b.png": b"y"})  # the second cannot be written
+    assert list(out.iterdir()) == []  # a.md not renamed into place, its part file removed
+    assert [p.name for p in write_files(out, {"a.md": b"x"})] == ["a.md"]
+    assert (out / "a.md").read_bytes() == b"x" and len(list(out.iterdir())) == 1

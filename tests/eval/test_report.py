@@ -166,8 +166,12 @@ def test_cli_writes_report_and_figures_from_a_records_file(tmp_path: Path) -> No
         ("", "no episode records"),
         ('{"schema": "ltlfleet.eval/1", "spec": {"fam', "not JSON"),
         ('{"schema": "ltlfleet.report/2"}\n', "not an ltlfleet eval record"),
-        ('{"schema": "ltlfleet.eval/1", "variant": "x", "spec": {"family": "grid"}, '
-         '"error": null}\n', "valid 'per_robot'"),
+        ('{"schema": "ltlfleet.eval/1", "variant": "x", "spec": {"family": "grid"}}\n',
+         "spec.duration_s"),
+        ('{"schema": "ltlfleet.eval/1", "variant": "x", "spec": {"family": "grid", '
+         '"duration_s": 9}, "error": null}\n', "valid 'per_robot'"),
+        (json.dumps({**batch()[1], "per_robot": [{"satisfied": True, "first_cycle_s": "soon"}]}),
+         "wrong type"),
     ],
 )  # fmt: skip
 def test_bad_records_file_exit_2_and_nothing_written(

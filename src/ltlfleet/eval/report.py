@@ -80,19 +80,26 @@ def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, floa
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
+def _count(value: Any) -> int:
+    """``value`` if it is a count (a non-negative int), else a ValueError."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ValueError(f"expected a count, got {value!r}")
+    return value
+
+
 def _at_fault_by_kind(robot: dict[str, Any]) -> dict[str, int] | None:
     """A robot entry's at-fault contacts by kind; derived for records from before the key
     when they are determined (none at fault: all 0; none passive: all of them), else None."""
     known = robot.get("collisions_at_fault_by_kind")
     if known is not None:
-        return {k: int(known.get(k, 0)) for k in (*_PARTIES, "obstacle")}
+        return {k: _count(known.get(k, 0)) for k in (*_PARTIES, "obstacle")}
     by_kind = robot.get("collisions_by_kind")
     if by_kind is None:
         return None
     if robot.get("collisions_at_fault") == 0:
         return {k: 0 for k in by_kind}
     if robot.get("collisions_passive") == 0:
-        return {k: int(v) for k, v in by_kind.items()}
+        return {k: _count(v) for k, v in by_kind.items()}
     return None
 
 
@@ -104,7 +111,7 @@ def contact_counts(robot: dict[str, Any]) -> dict[str, int | None]:
     out: dict[str, int | None] = {}
     for kind in _PARTIES:
         f = None if fault is None else fault.get(kind, 0)
-        total = None if by_kind is None else int(by_kind.get(kind, 0))
+        total = None if by_kind is None else _count(by_kind.get(kind, 0))
         out[f"fault_{kind}"] = f
         out[f"passive_{kind}"] = None if f is None or total is None else total - f
     return out
@@ -120,8 +127,9 @@ def _failures(totals: dict[str, Any]) -> tuple[int | None, int | None]:
     mpc = totals.get("solver_failures")
     if mpc is None:  # older records: the MPC's solver_failure events say the same
         counts = totals.get("event_counts")
-        mpc = None if counts is None else int(counts.get("solver_failure", 0))
-    return mpc, totals.get("tree_failures")
+        mpc = None if counts is None else _count(counts.get("solver_failure", 0))
+    tree = totals.get("tree_failures")
+    return _count(mpc) if mpc is not None else None, _count(tree) if tree is not None else None
 
 
 def _new_row(family: str, variant: str) -> dict[str, Any]:
@@ -142,8 +150,8 @@ def _fold(row: dict[str, Any], rec: dict[str, Any]) -> None:
     robots, totals = rec["per_robot"], rec["totals"]
     row["robots"] += len(robots)
     row["robot_hours"] += float(rec["robot_hours"])
-    row["trap_entries"] += int(totals["trap_entries"])
-    row["_replans"] += int(totals["replans_total"])
+    row["trap_entries"] += _count(totals["trap_entries"])
+    row["_replans"] += _count(totals["replans_total"])
     mpc, tree = _failures(totals)
     _add(row, "solver_failures", mpc)
     _add(row, "tree_failures", tree)
@@ -253,6 +261,8 @@ def _check(rec: Any, where: str) -> dict[str, Any]:
     spec = rec.get("spec")
     if not isinstance(spec, dict) or not isinstance(spec.get("family"), str):
         raise FormatError(f"{where}: record without spec.family")
+    if not isinstance(spec.get("duration_s"), int | float):
+        raise FormatError(f"{where}: record without spec.duration_s")
     if not isinstance(rec.get("variant"), str):
         raise FormatError(f"{where}: record without a variant")
     if rec.get("error"):
@@ -272,6 +282,17 @@ def _check(rec: Any, where: str) -> dict[str, Any]:
     return rec
 
 
+def _readable(rec: dict[str, Any], where: str) -> dict[str, Any]:
+    """``rec`` if the report can read every field it uses (tried on the record alone)."""
+    try:
+        report_rows([rec])
+        success_by_people([rec])
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise FormatError(f"{where}: a field of the record is missing or of the wrong type "
+                          f"({type(exc).__name__}: {exc})") from None  # fmt: skip
+    return rec
+
+
 def parse_records(text: str, source: str) -> list[dict[str, Any]]:
     """The records of an ``episodes.jsonl`` text (``source`` names it in errors).
 
@@ -287,7 +308,7 @@ def parse_records(text: str, source: str) -> list[dict[str, Any]]:
         except json.JSONDecodeError as exc:
             raise FormatError(f"{source}:{no}: not JSON ({exc.msg}); the records file is "
                               "corrupt or truncated") from None  # fmt: skip
-        out.append(_check(rec, f"{source}:{no}"))
+        out.append(_readable(_check(rec, f"{source}:{no}"), f"{source}:{no}"))
     if not out:
         raise FormatError(f"{source}: no episode records in it")
     return out

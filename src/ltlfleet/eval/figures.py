@@ -124,7 +124,7 @@ def _contact_legend(variants: Sequence[str]) -> list[Any]:
 
 def _contacts_figure(rows: Sequence[dict[str, Any]], variants: Sequence[str]) -> bytes:
     families = list(dict.fromkeys(r["family"] for r in rows))
-    fig, ax = _figure(max(6.5, 1.1 * len(families) * max(len(variants), 1) * 0.45 + 2), 4.2)
+    fig, ax = _figure(min(14.0, max(6.5, 0.5 * len(families) * len(variants) + 2)), 4.2)
     width = 0.8 / max(len(variants), 1)
     by_key = {(r["family"], r["variant"]): r for r in rows}
     for j, v in enumerate(variants):

@@ -163,7 +163,7 @@ def _head_on(pass_turn_radps: float) -> Any:
 
     data = yaml.safe_load(files("ltlfleet.data").joinpath("exp1_local_comm.yaml").read_text())
     data.update(strategy="cbf", shield=False, cbf={"pass_turn_radps": pass_turn_radps})
-    return run_scenario(scenario_from_dict(data), duration_s=40.0)
+    return run_scenario(scenario_from_dict(data), duration_s=30.0)
 
 
 def test_keep_right_lets_robots_that_meet_head_on_pass() -> None:

@@ -58,7 +58,7 @@ REPORT_COLUMNS: tuple[tuple[str, tuple[str, ...], str], ...] = (
     ("first cycle s (median)", ("first_cycle_median_s",), ".1f"),
     ("first cycle s (p90)", ("first_cycle_p90_s",), ".1f"),
     ("replans /robot", ("replans_per_robot",), ".2f"),
-    ("MPC failures", ("solver_failures",), "d"),
+    ("solver failures", ("solver_failures",), "d"),
     ("tree failures", ("tree_failures",), "d"),
 )
 

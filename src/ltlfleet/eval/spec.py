@@ -13,12 +13,16 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from ltlfleet.errors import ScenarioError
+from ltlfleet.world.config import BASELINES
 
-__all__ = ["FAMILIES", "RECORD_SCHEMA", "STRATEGY_NAMES", "EpisodeSpec", "parse_strategy"]
+__all__ = ["BASELINES", "FAMILIES", "RECORD_SCHEMA", "STRATEGY_NAMES", "EpisodeSpec",
+           "parse_strategy"]
 
 RECORD_SCHEMA = "ltlfleet.eval/1"
 FAMILIES: tuple[str, ...] = ("grid", "corridor", "rooms", "crowd", "hil")
-STRATEGY_NAMES: tuple[str, ...] = ("nominal", "local-comm", "comm-free")
+STRATEGY_NAMES: tuple[str, ...] = ("nominal", "local-comm", "comm-free", "orca")
+# BASELINES (world.config, so that a scenario file follows the same rule): shield=None
+# means the shield is off for them; "+shield" turns it on.
 _MODIFIERS = {"noshield": ("shield", False), "shield": ("shield", True),
               "nopeople": ("people", False)}  # fmt: skip
 
@@ -28,8 +32,9 @@ class EpisodeSpec:
     """One episode: scenario ``family`` number ``index`` (generated from ``seed``), driven
     by ``strategy`` for ``duration_s`` simulated seconds.
 
-    ``shield``: None keeps the scenario's default, True/False asks for the safety shield on
-    or off (applied when this build has one, see :func:`ltlfleet.eval.episode.apply_spec`).
+    ``shield``: None keeps the scenario's default (on, but off for the :data:`BASELINES`),
+    True/False asks for the safety shield on or off (see
+    :func:`ltlfleet.eval.episode.apply_spec`).
     ``people=False`` removes every person (the "nominal without people" baseline).
     """
 

@@ -127,7 +127,7 @@ def robot_parts(
         spec.name, i, bounds, spec.footprint_radius_m, spec.sensing_radius_m, task, ws,
         sc.transition_system(), tuple(r.centre for r in ws.regions), sc.dt_s, sc.gamma,
         sc.nominal, sc.mpc, sc.local_comm, sc.mic, humans, sc.seed if seed is None else seed,
-        sc.shield,
+        sc.shield, orca=sc.orca,
     )  # fmt: skip
     plan = optimal_plan(task, sc.start_region(i), gamma=sc.gamma, robot=spec.name)
     name = strategy or sc.strategy

@@ -6,7 +6,7 @@ one of each. Each model is owned by the package that consumes it:
 ``NominalParams`` -> control.nominal, ``MpcParams`` -> control.mpc,
 ``LocalCommParams`` -> control.sampling_tree / coordination, ``MicParams`` and
 ``HumanInputSpec`` -> control.mic / humans, ``ShieldParams`` -> control.shield,
-``RuntimeParams`` -> runtime.
+``OrcaParams`` -> control.orca, ``RuntimeParams`` -> runtime.
 """
 
 from __future__ import annotations
@@ -17,7 +17,12 @@ from pydantic import Field, model_validator
 
 from ltlfleet.world._strict import StrictModel
 
-Strategy = Literal["nominal", "local-comm", "comm-free"]
+Strategy = Literal["nominal", "local-comm", "comm-free", "orca"]
+
+BASELINES: frozenset[str] = frozenset({"orca", "cbf"})
+"""Baseline strategies (docs/baselines.md): they run without the safety shield unless a
+scenario's ``shield`` (or an eval ``+shield`` variant) turns it on, so that the method
+itself is measured. The one place this rule is keyed (eval.spec re-exports it)."""
 
 
 _Frozen = StrictModel  # frozen, extra keys refused, numbers finite and in range
@@ -169,6 +174,47 @@ class ShieldParams(_Frozen):
     )
     min_threat_speed_mps: float = Field(
         0.05, ge=0, description="bodies slower than this are not evaded (only kept off)"
+    )
+
+
+class OrcaParams(_Frozen):
+    """The ``orca`` baseline: ORCA velocities (pyrvo) turned into unicycle inputs.
+
+    docs/baselines.md explains every parameter and the unicycle conversion.
+    """
+
+    time_horizon_s: float = Field(
+        2.0, gt=0, description="tau: velocities are collision-free this long w.r.t. other bodies"
+    )
+    time_horizon_obstacles_s: float = Field(
+        1.0, gt=0, description="tau_obst: the same against static obstacles and the boundary"
+    )
+    neighbour_distance_m: float = Field(
+        2.0, gt=0, description="bodies farther than this (centre to centre) are ignored; "
+        "only sensed bodies are ever considered"
+    )
+    max_neighbours: int = Field(10, ge=1, le=100, description="nearest bodies taken into account")
+    radius_margin_m: float = Field(
+        0.05, ge=0, description="added to the robot's footprint radius inside ORCA"
+    )
+    people_margin_m: float = Field(
+        0.05, ge=0, description="added to a person's radius (people do not reciprocate)"
+    )
+    perturbation_mps: float = Field(
+        0.01, ge=0, description="size of the seeded random perturbation of the preferred "
+        "velocity (breaks symmetric head-on cases; 0: none)"
+    )
+    heading_gain: float = Field(
+        1.5, gt=0, description="turn-rate gain toward the ORCA velocity's direction, 1/s"
+    )
+    boundary: bool = Field(True, description="the workspace boundary is an ORCA obstacle")
+    clip_to_lines: bool = Field(
+        True, description="forward speed clipped so that the executed velocity keeps the "
+        "ORCA half-planes where some speed along the heading does"
+    )
+    route_guard: bool = Field(
+        True, description="the nominal route guard: no forward speed into a region the "
+        "route does not allow next (off: ORCA may push the robot off its route)"
     )
 
 

@@ -15,18 +15,20 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
-from pydantic import Field, PrivateAttr, ValidationError, field_validator
+from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from ltlfleet.errors import BudgetExceededError, LtlSyntaxError, ScenarioError
 from ltlfleet.geometry import Point
 from ltlfleet.limits import DEFAULT_BUDGETS, Budgets
 from ltlfleet.logic import Formula, parse
 from ltlfleet.world.config import (
+    BASELINES,
     HumanInputSpec,
     LocalCommParams,
     MicParams,
     MpcParams,
     NominalParams,
+    OrcaParams,
     RuntimeParams,
     ShieldParams,
     Strategy,
@@ -66,6 +68,7 @@ class Scenario(_Frozen):
     local_comm: LocalCommParams = Field(default_factory=lambda: LocalCommParams.model_validate({}))
     mic: MicParams = Field(default_factory=lambda: MicParams.model_validate({}))
     shield: ShieldParams = Field(default_factory=lambda: ShieldParams.model_validate({}))
+    orca: OrcaParams = Field(default_factory=lambda: OrcaParams.model_validate({}))
     human_inputs: list[HumanInputSpec] = Field(default_factory=list)
     runtime: RuntimeParams = Field(default_factory=lambda: RuntimeParams.model_validate({}))
     gamma: float = Field(10.0, gt=0, description="suffix weight of the plan cost")
@@ -76,6 +79,21 @@ class Scenario(_Frozen):
     budgets: dict[str, int] = Field(
         default_factory=dict, description="resource budgets raised or lowered (docs/limits.md)"
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _baseline_unshielded(cls, data: object) -> object:
+        """A baseline strategy (``BASELINES``) runs unshielded unless ``shield`` says
+        ``enabled`` (docs/baselines.md): the method itself is measured."""
+        name = data.get("strategy") if isinstance(data, Mapping) else None
+        if not isinstance(data, Mapping) or not isinstance(name, str) or name not in BASELINES:
+            return data
+        shield = data.get("shield")
+        if shield is None:
+            return {**data, "shield": {"enabled": False}}
+        if isinstance(shield, Mapping) and "enabled" not in shield:
+            return {**data, "shield": {**shield, "enabled": False}}
+        return data
 
     @field_validator("shield", mode="before")
     @classmethod

@@ -76,6 +76,7 @@ from ltlfleet.world.config import (
     MicParams,
     MpcParams,
     NominalParams,
+    OrcaParams,
     ShieldParams,
 )
 
@@ -145,6 +146,7 @@ class AgentContext:
     human_inputs: tuple[HumanInputSpec, ...] = ()
     seed: int = 0  # the run's seed; a strategy that samples derives its generators from it
     shield: ShieldParams = field(default_factory=lambda: ShieldParams.model_validate({}))
+    orca: OrcaParams = field(default_factory=lambda: OrcaParams.model_validate({}))
 
 
 @dataclass(frozen=True, slots=True)
@@ -219,6 +221,7 @@ STRATEGIES: dict[str, str] = {
     "nominal": "ltlfleet.runtime.strategies.nominal:make",
     "local-comm": "ltlfleet.runtime.strategies.local_comm:make",
     "comm-free": "ltlfleet.runtime.strategies.comm_free:make",
+    "orca": "ltlfleet.runtime.strategies.orca:make",
 }
 
 WRAPPERS: dict[str, str] = {

@@ -16,6 +16,7 @@ baseline the paper's strategies improve on, and the controller the others fall b
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Final, Literal
 
@@ -32,8 +33,8 @@ from ltlfleet.geometry import Point, Pose, distance_segment_shape, wrap_angle
 from ltlfleet.planning import optimal_plan
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation
 
-__all__ = ["LOST", "NominalMemory", "NominalStrategy", "lost_event", "make", "nominal_drive",
-           "task_lost"]
+__all__ = ["LOST", "Drive", "NominalMemory", "NominalStrategy", "follow_plan", "guard_route",
+           "lost_event", "make", "nominal_drive", "plan_waypoint", "task_lost"]
 
 LOST: Final = "lost"
 """The nominal memory once the task is lost: the robot holds still for good."""
@@ -82,21 +83,36 @@ class NominalStrategy:
     def decide(
         self, ctx: AgentContext, obs: Observation, memory: NominalMemory
     ) -> Decision[NominalMemory]:
-        if task_lost(ctx, obs):
-            events = () if memory == LOST else (lost_event(ctx, obs),)  # once per episode
-            return Decision(Command(), LOST, None, events)
-        if isinstance(memory, str):  # no longer lost (it can only have left the map)
-            memory = None
-        progress = obs.progress
-        region = obs.region
-        if progress.deviated and region is not None:
-            plan = optimal_plan(ctx.task, region, obs.buchi, gamma=ctx.gamma)
-            event = Event("replan", f"off route in {ctx.ts.names[region]}: replanned from there")
-            fresh = start_progress(plan, region)
-            cmd, passed = nominal_drive(ctx, obs.pose, fresh, None)  # its centre first
-            return Decision(cmd, passed, plan, (event,))
-        cmd, passed = nominal_drive(ctx, obs.pose, progress, memory)
-        return Decision(cmd, passed)
+        return follow_plan(ctx, obs, memory, lambda c, o, p, m: nominal_drive(c, o.pose, p, m))
+
+
+Drive = Callable[[AgentContext, Observation, PlanProgress, int | None],
+                 tuple[Command, int | None]]  # fmt: skip
+"""How a plan-following strategy drives along ``progress`` (memory: the passed centre)."""
+
+
+def follow_plan(
+    ctx: AgentContext, obs: Observation, memory: NominalMemory, drive: Drive
+) -> Decision[NominalMemory]:
+    """The nominal plan following with ``drive`` making the command: stop for good when
+    the task is lost (one ``hold`` event), replan from where the robot is when it left
+    its route (a ``replan`` event, then drive the fresh plan from its centre), else drive.
+    ``nominal`` and the baselines that follow the plan the same way (``orca``) use it."""
+    if task_lost(ctx, obs):
+        events = () if memory == LOST else (lost_event(ctx, obs),)  # once per episode
+        return Decision(Command(), LOST, None, events)
+    if isinstance(memory, str):  # no longer lost (it can only have left the map)
+        memory = None
+    progress = obs.progress
+    region = obs.region
+    if progress.deviated and region is not None:
+        plan = optimal_plan(ctx.task, region, obs.buchi, gamma=ctx.gamma)
+        event = Event("replan", f"off route in {ctx.ts.names[region]}: replanned from there")
+        fresh = start_progress(plan, region)
+        cmd, passed = drive(ctx, obs, fresh, None)  # its centre first
+        return Decision(cmd, passed, plan, (event,))
+    cmd, passed = drive(ctx, obs, progress, memory)
+    return Decision(cmd, passed)
 
 
 def nominal_drive(
@@ -105,21 +121,38 @@ def nominal_drive(
     """The nominal command along ``progress`` and the updated passed-centre memory.
 
     Other strategies call this when nothing needs avoiding. The command goes through
-    :func:`~ltlfleet.control.nominal.route_guard`: it never moves the robot into a
-    region its route does not allow next (it turns on the spot instead), unless the
-    robot already heads straight at the waypoint (within ``_STRAIGHT_RAD``) -- then the
-    route itself crosses that region (a non-convex polygon) and stopping would stall.
+    :func:`guard_route`.
     """
+    point, passed, allowed = plan_waypoint(ctx, pose, progress, passed)
+    cmd = nominal_command(pose, point, ctx.nominal, ctx.bounds)
+    return guard_route(ctx, pose, point, cmd, allowed), passed
+
+
+def plan_waypoint(
+    ctx: AgentContext, pose: Pose, progress: PlanProgress, passed: int | None
+) -> tuple[Point, int | None, frozenset[int]]:
+    """The nominal waypoint along ``progress`` (a region centre or a via point), the
+    updated passed-centre memory, and the regions the route allows next."""
     allowed = route_regions(progress, ctx.task.ts.side_regions(progress.last, progress.target))
     via = _via(ctx, pose, progress, allowed)
     point, passed = nominal_waypoint(progress, pose, ctx.centres, ctx.nominal, passed, via)
-    cmd = nominal_command(pose, point, ctx.nominal, ctx.bounds)
+    return point, passed, allowed
+
+
+def guard_route(
+    ctx: AgentContext, pose: Pose, point: Point, cmd: Command, allowed: frozenset[int]
+) -> Command:
+    """``cmd`` through :func:`~ltlfleet.control.nominal.route_guard`: it never moves the
+    robot into a region its route does not allow next (it turns on the spot instead),
+    unless the robot already heads straight at the waypoint ``point`` (within
+    ``_STRAIGHT_RAD``) -- then the route itself crosses that region (a non-convex
+    polygon) and stopping would stall."""
     err = wrap_angle(math.atan2(point.y_m - pose.y_m, point.x_m - pose.x_m) - pose.theta_rad)
     if abs(err) > _STRAIGHT_RAD:
         cmd = route_guard(
             pose, cmd, allowed, ctx.workspace.region_index_at, dt_s=ctx.dt_s, bounds=ctx.bounds
         )
-    return cmd, passed
+    return cmd
 
 
 def _via(

@@ -59,7 +59,7 @@ def test_strategy_modifiers() -> None:
     with pytest.raises(ScenarioError, match="unknown modifier"):
         parse_strategy("nominal+fast")
     with pytest.raises(ScenarioError, match="unknown strategy"):
-        parse_strategy("orca")
+        parse_strategy("rvo")
 
 
 def test_cli_batch_then_replay(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -25,6 +25,7 @@ SECTIONS: tuple[tuple[str, type[BaseModel]], ...] = (
     ("local_comm", config.LocalCommParams),
     ("mic", config.MicParams),
     ("shield", config.ShieldParams),
+    ("orca", config.OrcaParams),
     ("runtime", config.RuntimeParams),
     ("human_inputs[i]", config.HumanInputSpec),
 )

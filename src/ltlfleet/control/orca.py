@@ -298,6 +298,9 @@ def orca_step(
     chose last tick, which the unicycle tracks (as in NH-ORCA, Alonso-Mora et al. 2010),
     rather than the executed ``v (cos th, sin th)``, with which a robot that stops to turn
     freezes in a crowd; the margin covers the tracking error. The others are as sensed.
+    When ORCA's velocity is slower than ``deadlock_speed_mps`` while the preferred one is
+    not (a deadlock: the permitted velocities form a cone pointing away from the goal),
+    ORCA is solved again with the preferred velocity turned 90 degrees to the right.
     """
     p = solver.params
     pref = preferred_velocity(pose, target, speed_mps=bounds.v_max_mps,
@@ -305,10 +308,17 @@ def orca_step(
                               slow_radius_m=nominal.slow_radius_m)  # fmt: skip
     if pref != (0.0, 0.0):
         pref = (pref[0] + noise[0], pref[1] + noise[1])
-    result = solver.solve(
-        (pose.x_m, pose.y_m), virtual_velocity, pref, radius_m=radius_m + p.radius_margin_m,
-        max_speed_mps=bounds.v_max_mps, others=others,
-    )  # fmt: skip
+    def solve(preferred: Vec) -> OrcaResult:
+        return solver.solve(
+            (pose.x_m, pose.y_m), virtual_velocity, preferred,
+            radius_m=radius_m + p.radius_margin_m, max_speed_mps=bounds.v_max_mps,
+            others=others,
+        )  # fmt: skip
+
+    result = solve(pref)
+    stuck = math.hypot(*result.velocity) < p.deadlock_speed_mps
+    if stuck and math.hypot(*pref) > 2.0 * p.deadlock_speed_mps:
+        result = solve((pref[1], -pref[0]))  # the right-hand rule
     cmd = unicycle_command(
         pose, result, bounds=bounds, last_v_mps=last_v_mps, dt_s=dt_s,
         heading_gain=p.heading_gain, clip_to_lines=p.clip_to_lines,

@@ -204,6 +204,10 @@ class OrcaParams(_Frozen):
         0.01, ge=0, description="size of the seeded random perturbation of the preferred "
         "velocity (breaks symmetric head-on cases; 0: none)"
     )
+    deadlock_speed_mps: float = Field(
+        0.01, ge=0, description="an ORCA velocity slower than this while the preferred one "
+        "is not is a deadlock: solved again with the preferred velocity turned right (0: off)"
+    )
     heading_gain: float = Field(
         1.5, gt=0, description="turn-rate gain toward the ORCA velocity's direction, 1/s"
     )

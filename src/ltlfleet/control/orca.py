@@ -231,7 +231,9 @@ def speed_interval(
             lo = max(lo, b / a)
         else:
             hi = min(hi, b / a)
-    return (lo, hi) if lo <= hi else None
+    if lo > hi + _EPS:
+        return None
+    return (lo, max(lo, hi))  # an interval shorter than rounding is one speed
 
 
 def unicycle_command(

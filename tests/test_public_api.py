@@ -25,7 +25,8 @@ def test_every_pinned_name_resolves() -> None:
 def test_import_is_lazy_and_quiet() -> None:
     code = (
         "import sys, ltlfleet; "
-        "heavy = [m for m in ('casadi', 'zenoh', 'matplotlib', 'scipy', 'pyrvo') if m in sys.modules]; "
+        "heavy = [m for m in ('casadi', 'zenoh', 'matplotlib', 'scipy', 'pyrvo') "
+        "if m in sys.modules]; "
         "print(heavy)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -29,6 +29,7 @@ from ltlfleet.io.scenario import load_scenario
 from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.setup import prepare, run_scenario
 from ltlfleet.runtime.strategies import STRATEGIES
+from ltlfleet.world.config import BASELINES
 from ltlfleet.world.scenario import Scenario, check_sizes
 
 __all__ = ["execute", "register"]
@@ -113,10 +114,14 @@ def execute(
     return result, report, png
 
 
-def with_shield(scenario: Scenario, choice: str | None) -> Scenario:
-    """The scenario with ``shield.enabled`` set from ``--shield on|off`` (None: unchanged)."""
+def with_shield(scenario: Scenario, choice: str | None, strategy: str | None = None) -> Scenario:
+    """The scenario with ``shield.enabled`` set from ``--shield on|off`` (None: unchanged,
+    except that ``--strategy`` naming a baseline turns it off when the file sets no shield,
+    as ``strategy:`` naming one in the file would: docs/baselines.md)."""
     if choice is None:
-        return scenario
+        if strategy not in BASELINES or "shield" in scenario.model_fields_set:
+            return scenario
+        choice = "off"
     shield = scenario.shield.model_copy(update={"enabled": choice == "on"})
     return scenario.model_copy(update={"shield": shield})
 
@@ -124,7 +129,7 @@ def with_shield(scenario: Scenario, choice: str | None) -> Scenario:
 def _handler(args: argparse.Namespace) -> int:
     with stage(f"loading {args.scenario} (building the workspace)", quiet=args.quiet):
         scenario = load_scenario(args.scenario, budgets=budget_overrides(args))
-    scenario = with_shield(scenario, args.shield)
+    scenario = with_shield(scenario, args.shield, args.strategy)
     check_sizes(scenario, duration_s=args.duration)
     stem = scenario.name or args.scenario.stem
     out = args.out if args.out is not None else Path("ltlfleet-runs") / stem

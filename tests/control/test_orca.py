@@ -170,3 +170,12 @@ def test_a_missing_pyrvo_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> Non
     monkeypatch.setitem(sys.modules, "pyrvo", None)
     with pytest.raises(MissingExtraError, match=r"ltlfleet\[baselines\]"):
         import_pyrvo()
+
+
+def test_docs_list_every_orca_parameter_with_its_default() -> None:
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "baselines.md").read_text()
+    for name, field in OrcaParams.model_fields.items():
+        default = str(field.default).lower() if isinstance(field.default, bool) else field.default
+        assert f"| `{name}` | `{default}` |" in text, name

@@ -18,7 +18,8 @@ The contract
 * :class:`AgentContext` -- fixed for the run: robot name and index, input bounds,
   footprint and sensing radii, its compiled ``Task`` (``ltlfleet.planning``), the
   ``Workspace`` and ``TransitionSystem``, region centres, ``dt_s``, ``gamma`` and the
-  typed parameter models (``nominal``, ``mpc``, ``local_comm``, ``mic``, ``shield``),
+  typed parameter models (``nominal``, ``mpc``, ``local_comm``, ``mic``, ``shield``,
+  ``orca``),
   and the ``HumanInputSpec`` entries that name this robot.
 * :class:`Observation` -- this tick: ``time_s``, the robot's ``pose``, ``last_command``,
   current ``region`` (index or None), its tracked Büchi set ``buchi``, its
@@ -43,7 +44,8 @@ once per robot): ``StrategyFactory = Callable[[AgentContext], Strategy[Any]]``.
 Registries (name -> ``"module:attribute"``, imported lazily so that e.g. CasADi is
 only loaded when the MPC is used):
 
-* :data:`STRATEGIES` -- ``"nominal"``, ``"local-comm"``, ``"comm-free"``; each module
+* :data:`STRATEGIES` -- ``"nominal"``, ``"local-comm"``, ``"comm-free"`` and the
+  baseline ``"orca"`` (docs/baselines.md); each module
   defines ``make(ctx) -> Strategy``. Add one with a one-line edit.
 * :data:`WRAPPERS` -- ``"mic"``: ``wrap(inner: Strategy, ctx) -> Strategy``, applied
   by the runner to every robot that a ``human_inputs`` entry names.

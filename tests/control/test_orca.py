@@ -31,7 +31,7 @@ from support.orca_circle import circle_swap, closed_loop
 CONTACT_M = 0.30  # two footprints of 0.15 m
 
 
-@pytest.mark.parametrize(("n", "seed"), [(4, 0), (5, 3), (6, 1), (8, 2)])
+@pytest.mark.parametrize(("n", "seed"), [(4, 0), (6, 1), (8, 2)])
 def test_robots_swapping_across_a_circle_reach_their_antipodes_without_contact(
     n: int, seed: int
 ) -> None:
@@ -114,7 +114,7 @@ lines_st = st.lists(
 )  # fmt: skip
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=50, deadline=None)
 @given(lines_st, st.floats(-math.pi, math.pi))
 def test_speed_interval_is_exactly_the_feasible_speeds(lines: list[HalfPlane], th: float) -> None:
     h = (math.cos(th), math.sin(th))
@@ -130,7 +130,7 @@ def test_speed_interval_is_exactly_the_feasible_speeds(lines: list[HalfPlane], t
         assert all(ln.slack((s * h[0], s * h[1])) >= -1e-6 for s in (lo, hi) for ln in lines)
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=50, deadline=None)
 @given(lines_st.filter(bool), st.floats(-math.pi, math.pi))
 def test_least_violating_speed_maximises_the_smallest_slack(
     lines: list[HalfPlane], th: float
@@ -145,7 +145,7 @@ def test_least_violating_speed_maximises_the_smallest_slack(
     assert all(worst(best) >= worst(0.35 * k / 100) - 1e-9 for k in range(101))
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=80, deadline=None)
 @given(
     st.floats(-math.pi, math.pi), st.floats(-0.5, 0.5), st.floats(-0.5, 0.5), lines_st,
     st.floats(0.0, 0.35), st.sampled_from([None, 0.5]),

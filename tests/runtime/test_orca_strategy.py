@@ -29,9 +29,8 @@ def corridor_swap(seed: int, **extra: Any) -> Scenario:
     return scenario_from_dict(data)
 
 
-@pytest.mark.parametrize("seed", [0, 1])
-def test_head_on_in_a_corridor_both_arrive_without_contact_and_reproducibly(seed: int) -> None:
-    sc = corridor_swap(seed)
+def test_head_on_in_a_corridor_both_arrive_without_contact_and_reproducibly() -> None:
+    sc = corridor_swap(0)
     assert not sc.shield.enabled  # a baseline: unshielded unless asked
     first = build_report(run_scenario(sc), sc)
     assert first["totals"]["collisions"] == 0

@@ -25,7 +25,7 @@ def test_every_pinned_name_resolves() -> None:
 def test_import_is_lazy_and_quiet() -> None:
     code = (
         "import sys, ltlfleet; "
-        "heavy = [m for m in ('casadi', 'zenoh', 'matplotlib', 'scipy', 'osqp') "
+        "heavy = [m for m in ('casadi', 'zenoh', 'matplotlib', 'scipy', 'osqp', 'pyrvo') "
         "if m in sys.modules]; "
         "print(heavy)"
     )

@@ -26,6 +26,7 @@ SECTIONS: tuple[tuple[str, type[BaseModel]], ...] = (
     ("mic", config.MicParams),
     ("shield", config.ShieldParams),
     ("cbf", config.CbfParams),
+    ("orca", config.OrcaParams),
     ("runtime", config.RuntimeParams),
     ("human_inputs[i]", config.HumanInputSpec),
 )

@@ -6,7 +6,7 @@ one of each. Each model is owned by the package that consumes it:
 ``NominalParams`` -> control.nominal, ``MpcParams`` -> control.mpc,
 ``LocalCommParams`` -> control.sampling_tree / coordination, ``MicParams`` and
 ``HumanInputSpec`` -> control.mic / humans, ``ShieldParams`` -> control.shield,
-``CbfParams`` -> control.cbf (the ``cbf`` baseline),
+``CbfParams`` -> control.cbf, ``OrcaParams`` -> control.orca (the baselines),
 ``RuntimeParams`` -> runtime.
 """
 
@@ -18,7 +18,12 @@ from pydantic import Field, model_validator
 
 from ltlfleet.world._strict import StrictModel
 
-Strategy = Literal["nominal", "local-comm", "comm-free", "cbf"]
+Strategy = Literal["nominal", "local-comm", "comm-free", "orca", "cbf"]
+
+BASELINES: frozenset[str] = frozenset({"orca", "cbf"})
+"""Baseline strategies (docs/baselines.md): they run without the safety shield unless a
+scenario's ``shield`` (or an eval ``+shield`` variant) turns it on, so that the method
+itself is measured. The one place this rule is keyed (eval.spec re-exports it)."""
 
 
 _Frozen = StrictModel  # frozen, extra keys refused, numbers finite and in range
@@ -216,6 +221,51 @@ class CbfParams(_Frozen):
     pass_gap_m: float = Field(0.15, ge=0, description="barrier value below which keep-right acts")
     max_iter: int = Field(4000, ge=10, le=100_000, description="OSQP iteration cap per solve")
     eps: float = Field(1e-7, gt=0, lt=1e-2, description="OSQP absolute and relative tolerance")
+
+
+class OrcaParams(_Frozen):
+    """The ``orca`` baseline: ORCA velocities (pyrvo) turned into unicycle inputs.
+
+    docs/baselines.md explains every parameter and the unicycle conversion.
+    """
+
+    time_horizon_s: float = Field(
+        2.0, gt=0, description="tau: velocities are collision-free this long w.r.t. other bodies"
+    )
+    time_horizon_obstacles_s: float = Field(
+        1.0, gt=0, description="tau_obst: the same against static obstacles and the boundary"
+    )
+    neighbour_distance_m: float = Field(
+        2.0, gt=0, description="bodies farther than this (centre to centre) are ignored; "
+        "only sensed bodies are ever considered"
+    )
+    max_neighbours: int = Field(10, ge=1, le=100, description="nearest bodies taken into account")
+    radius_margin_m: float = Field(
+        0.05, ge=0, description="added to the robot's footprint radius inside ORCA"
+    )
+    people_margin_m: float = Field(
+        0.05, ge=0, description="added to a person's radius (people do not reciprocate)"
+    )
+    perturbation_mps: float = Field(
+        0.01, ge=0, description="size of the seeded random perturbation of the preferred "
+        "velocity (breaks symmetric head-on cases; 0: none)"
+    )
+    deadlock_speed_mps: float = Field(
+        0.01, ge=0, description="an ORCA velocity slower than this while the preferred one "
+        "is not is a deadlock: solved again with the preferred velocity turned right (0: off)"
+    )
+    heading_gain: float = Field(
+        1.5, gt=0, description="turn-rate gain toward the ORCA velocity's direction, 1/s"
+    )
+    boundary: bool = Field(True, description="the workspace boundary is an ORCA obstacle")
+    clip_to_lines: bool = Field(
+        True, description="forward speed clipped so that the executed velocity keeps the "
+        "ORCA half-planes where some speed along the heading does"
+    )
+    route_guard: bool = Field(
+        True, description="the nominal route guard: no forward speed into a region the "
+        "route does not allow next (off: ORCA may push the robot off its route)"
+    )
 
 
 class HumanTimelineRow(_Frozen):

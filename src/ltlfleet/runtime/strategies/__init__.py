@@ -19,7 +19,7 @@ The contract
   footprint and sensing radii, its compiled ``Task`` (``ltlfleet.planning``), the
   ``Workspace`` and ``TransitionSystem``, region centres, ``dt_s``, ``gamma`` and the
   typed parameter models (``nominal``, ``mpc``, ``local_comm``, ``mic``, ``shield``,
-  ``cbf``),
+  ``cbf``, ``orca``),
   and the ``HumanInputSpec`` entries that name this robot.
 * :class:`Observation` -- this tick: ``time_s``, the robot's ``pose``, ``last_command``,
   current ``region`` (index or None), its tracked Büchi set ``buchi``, its
@@ -45,7 +45,7 @@ Registries (name -> ``"module:attribute"``, imported lazily so that e.g. CasADi 
 only loaded when the MPC is used):
 
 * :data:`STRATEGIES` -- ``"nominal"``, ``"local-comm"``, ``"comm-free"`` and the
-  ``"cbf"`` baseline (docs/baselines-cbf.md); each module
+  baselines ``"orca"`` and ``"cbf"`` (docs/baselines.md, docs/baselines-cbf.md); each module
   defines ``make(ctx) -> Strategy``. Add one with a one-line edit.
 * :data:`WRAPPERS` -- ``"mic"``: ``wrap(inner: Strategy, ctx) -> Strategy``, applied
   by the runner to every robot that a ``human_inputs`` entry names.
@@ -79,6 +79,7 @@ from ltlfleet.world.config import (
     MicParams,
     MpcParams,
     NominalParams,
+    OrcaParams,
     ShieldParams,
 )
 
@@ -149,6 +150,7 @@ class AgentContext:
     seed: int = 0  # the run's seed; a strategy that samples derives its generators from it
     shield: ShieldParams = field(default_factory=lambda: ShieldParams.model_validate({}))
     cbf: CbfParams = field(default_factory=lambda: CbfParams.model_validate({}))
+    orca: OrcaParams = field(default_factory=lambda: OrcaParams.model_validate({}))
 
 
 @dataclass(frozen=True, slots=True)
@@ -224,6 +226,7 @@ STRATEGIES: dict[str, str] = {
     "local-comm": "ltlfleet.runtime.strategies.local_comm:make",
     "comm-free": "ltlfleet.runtime.strategies.comm_free:make",
     "cbf": "ltlfleet.runtime.strategies.cbf:make",
+    "orca": "ltlfleet.runtime.strategies.orca:make",
 }
 
 WRAPPERS: dict[str, str] = {

@@ -14,6 +14,8 @@ generator, so deterministically) until one is. Families and ranges:
 * ``rooms``: polygon regions -- trapezoid rooms behind slanted walls off a hall
   (see :mod:`ltlfleet.eval.rooms`);
 * ``crowd``: a 6x6 to 10x10 grid, 2-4 robots, 4-8 people;
+* ``social``: ``crowd``'s grids and robots with 3-8 social-force people
+  (see :mod:`ltlfleet.eval.social`);
 * ``hil``: a ``grid`` episode where robot 0 is driven by an adversarial person (toward
   a person, obstacle, trap region or robot) for a window of the run.
 
@@ -34,6 +36,7 @@ import numpy as np
 from ltlfleet.errors import LtlfleetError, ScenarioError
 from ltlfleet.eval.parts import TEMPLATES, Data, heading, mm, robot_entry, walkers
 from ltlfleet.eval.rooms import rooms_family
+from ltlfleet.eval.social import social_walkers
 from ltlfleet.planning import optimal_plan
 from ltlfleet.planning.robots import compile_robot_tasks
 from ltlfleet.world.scenario import Scenario, scenario_from_dict
@@ -63,6 +66,7 @@ def _task(rng: np.random.Generator, a: str, b: str, c: str) -> str:
 
 def _grid_data(
     rng: np.random.Generator, name: str, size: tuple[int, int], robots: int, people: int,
+    make_people: Callable[..., list[Data]] = walkers,
 ) -> Data:  # fmt: skip
     rows, cols = size
     n = rows * cols
@@ -85,7 +89,7 @@ def _grid_data(
         "workspace": {"grid": {"rows": rows, "cols": cols, "cell_m": 1.0},
                       "obstacles": [f"R{k + 1}" for k in blocked]},
         "robots": specs,
-        "people": walkers(rng, points, people, avoid),
+        "people": make_people(rng, points, people, avoid),
         "connectivity": int(rng.choice([4, 8])),
     }  # fmt: skip
 
@@ -100,6 +104,12 @@ def crowd_family(rng: np.random.Generator, name: str) -> tuple[Data, dict[str, A
     size = (int(rng.integers(6, 11)), int(rng.integers(6, 11)))
     data = _grid_data(rng, name, size, int(rng.integers(2, 5)), int(rng.integers(4, 9)))
     return data, {}
+
+
+def social_family(rng: np.random.Generator, name: str) -> tuple[Data, dict[str, Any]]:
+    size = (int(rng.integers(6, 11)), int(rng.integers(6, 11)))
+    robots, people = int(rng.integers(2, 5)), int(rng.integers(3, 9))
+    return _grid_data(rng, name, size, robots, people, social_walkers), {}
 
 
 def hil_family(rng: np.random.Generator, name: str) -> tuple[Data, dict[str, Any]]:
@@ -159,6 +169,7 @@ GENERATORS: dict[str, Callable[[np.random.Generator, str], tuple[Data, dict[str,
     "rooms": rooms_family,
     "crowd": crowd_family,
     "hil": hil_family,
+    "social": social_family,
 }
 
 

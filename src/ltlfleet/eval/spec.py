@@ -17,7 +17,7 @@ from ltlfleet.errors import ScenarioError
 __all__ = ["FAMILIES", "RECORD_SCHEMA", "STRATEGY_NAMES", "EpisodeSpec", "parse_strategy"]
 
 RECORD_SCHEMA = "ltlfleet.eval/1"
-FAMILIES: tuple[str, ...] = ("grid", "corridor", "rooms", "crowd", "hil")
+FAMILIES: tuple[str, ...] = ("grid", "corridor", "rooms", "crowd", "hil", "social")
 STRATEGY_NAMES: tuple[str, ...] = ("nominal", "local-comm", "comm-free")
 _MODIFIERS = {"noshield": ("shield", False), "shield": ("shield", True),
               "nopeople": ("people", False)}  # fmt: skip

@@ -1,8 +1,8 @@
-"""People as moving obstacles: discs that walk and never react to robots.
+"""People as moving obstacles: discs that walk, blindly or by social forces.
 
-Three motion models, each a frozen spec; :func:`step_person` advances a
+Four motion models, each a frozen spec; :func:`step_person` advances a
 :class:`PersonState` by one time step, purely (randomness comes in as a numpy
-``Generator``):
+``Generator``, what the person sees as a :class:`~ltlfleet.humans.social.Surroundings`):
 
 * :class:`ScriptedWalk` -- through ``waypoints`` at the given speed per leg, then stop
   at the last one or start over (``loop``); optionally waiting until ``start_s``.
@@ -14,6 +14,13 @@ Three motion models, each a frozen spec; :func:`step_person` advances a
 * :class:`GoalSeeking` -- straight to each goal in turn at ``speed_mps``, pausing
   ``pause_s`` at each; with no goals given it draws goals uniformly in the free
   workspace (segments that would cross an obstacle are redrawn).
+* :class:`~ltlfleet.humans.social.SocialForce` -- Helbing & Molnár's social forces
+  toward each goal (given, or drawn like GoalSeeking's), away from the other people,
+  the robots and the walls. A step that would leave the workspace (shrunk by the
+  radius) or touch a static obstacle is projected: it slides along x or y alone if
+  that is free, else the person stands; so it too stays inside and outside.
+
+The first three are blind: they ignore ``seen``.
 """
 
 from __future__ import annotations
@@ -24,6 +31,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ltlfleet.geometry import Box, Point, Shape, distance_point_shape, distance_segment_shape
+from ltlfleet.humans.social import SocialForce, Surroundings, social_velocity
 
 __all__ = [
     "GoalSeeking",
@@ -31,6 +39,8 @@ __all__ = [
     "PersonState",
     "RandomWalk",
     "ScriptedWalk",
+    "SocialForce",
+    "Surroundings",
     "WalkerSpec",
     "initial_person_state",
     "step_person",
@@ -81,7 +91,7 @@ class GoalSeeking:
     start_s: float = 0.0
 
 
-WalkerSpec = ScriptedWalk | RandomWalk | GoalSeeking
+WalkerSpec = ScriptedWalk | RandomWalk | GoalSeeking | SocialForce
 
 
 @dataclass(frozen=True, slots=True)
@@ -95,7 +105,8 @@ class PersonModel:
 
 @dataclass(frozen=True, slots=True)
 class PersonState:
-    """Where a person is and how fast they go; ``leg``/``goal`` index the next target."""
+    """Where a person is and how fast they go; ``leg``/``goal`` index the next target
+    (taken at ``goal_since_s``, for a social walker's patience)."""
 
     position: Point
     vx_mps: float = 0.0
@@ -106,6 +117,7 @@ class PersonState:
     wait_s: float = 0.0
     time_s: float = 0.0
     done: bool = False
+    goal_since_s: float = 0.0
 
 
 def initial_person_state(model: PersonModel, rng: np.random.Generator) -> PersonState:
@@ -180,7 +192,7 @@ def _step_random(
 
 
 def _draw_goal(
-    state: PersonState, spec: GoalSeeking, radius: float, rng: np.random.Generator
+    state: PersonState, spec: GoalSeeking | SocialForce, radius: float, rng: np.random.Generator
 ) -> Point | None:
     b = spec.bounds
     for _ in range(50):
@@ -216,15 +228,71 @@ def _step_goal(
     return replace(moved, goal=goal)
 
 
-def step_person(
-    state: PersonState, model: PersonModel, dt_s: float, rng: np.random.Generator
+def _social_goal(
+    state: PersonState, spec: SocialForce, radius: float, rng: np.random.Generator
 ) -> PersonState:
-    """The person's state ``dt_s`` seconds later."""
+    """The state with its next goal taken (or ``done``); the goal stays None when no
+    free goal could be drawn (the person stands and tries again next step)."""
+    if spec.goals:
+        if state.leg >= len(spec.goals) and not spec.loop:
+            return replace(_stand(state), done=True)
+        goal: Point | None = spec.goals[state.leg % len(spec.goals)]
+    else:
+        goal = _draw_goal(state, spec, radius, rng)
+    return replace(state, goal=goal, goal_since_s=state.time_s)
+
+
+def _projected(state: PersonState, v: tuple[float, float], radius: float, dt_s: float,
+               spec: SocialForce) -> PersonState:  # fmt: skip
+    """Move at ``v`` if that ends free, else slide along x or y alone, else stand."""
+    p = state.position
+    for vx, vy in (v, (v[0], 0.0), (0.0, v[1])):
+        q = Point(p.x_m + vx * dt_s, p.y_m + vy * dt_s)
+        if (vx or vy) and _free(q, radius, spec.bounds, spec.obstacles):
+            heading = math.atan2(vy, vx)
+            return replace(state, position=q, vx_mps=vx, vy_mps=vy, heading_rad=heading)
+    return _stand(state)
+
+
+def _step_social(
+    state: PersonState, spec: SocialForce, radius: float, dt_s: float,
+    rng: np.random.Generator, seen: Surroundings,
+) -> PersonState:  # fmt: skip
+    if state.done or state.time_s < spec.start_s:
+        return _stand(state)
+    if state.wait_s > 0.0:
+        return replace(_stand(state), wait_s=max(0.0, state.wait_s - dt_s))
+    if state.goal is None:
+        state = _social_goal(state, spec, radius, rng)
+        if state.done or state.goal is None:
+            return _stand(state)
+    goal = state.goal
+    assert goal is not None
+    if state.position.distance_to(goal) <= spec.goal_tolerance_m:
+        return replace(_stand(state), goal=None, leg=state.leg + 1, wait_s=spec.pause_s)
+    if state.time_s - state.goal_since_s > spec.patience_s:
+        return replace(state, goal=None, leg=state.leg + 1)
+    v = social_velocity(state.position, (state.vx_mps, state.vy_mps), goal, radius, spec,
+                        seen, dt_s, rng)  # fmt: skip
+    return _projected(state, v, radius, dt_s, spec)
+
+
+def step_person(
+    state: PersonState,
+    model: PersonModel,
+    dt_s: float,
+    rng: np.random.Generator,
+    seen: Surroundings | None = None,
+) -> PersonState:
+    """The person's state ``dt_s`` seconds later; ``seen`` (the other people and the
+    robots, default none) matters to a social-force walker only."""
     motion = model.motion
     if isinstance(motion, ScriptedWalk):
         nxt = _step_scripted(state, motion, dt_s)
     elif isinstance(motion, RandomWalk):
         nxt = _step_random(state, motion, model.radius_m, dt_s, rng)
+    elif isinstance(motion, SocialForce):
+        nxt = _step_social(state, motion, model.radius_m, dt_s, rng, seen or Surroundings())
     else:
         nxt = _step_goal(state, motion, model.radius_m, dt_s, rng)
     return replace(nxt, time_s=state.time_s + dt_s)

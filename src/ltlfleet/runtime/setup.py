@@ -23,7 +23,14 @@ from ltlfleet.control.shield.filter import required_sensing_radius_m
 from ltlfleet.dynamics import UnicycleParams
 from ltlfleet.errors import ScenarioError
 from ltlfleet.geometry import Box, Point, Pose, Shape
-from ltlfleet.humans.walkers import GoalSeeking, PersonModel, RandomWalk, ScriptedWalk, WalkerSpec
+from ltlfleet.humans.walkers import (
+    GoalSeeking,
+    PersonModel,
+    RandomWalk,
+    ScriptedWalk,
+    SocialForce,
+    WalkerSpec,
+)
 from ltlfleet.planning import Plan, Task, compile_robot_tasks, optimal_plan
 from ltlfleet.runtime.agent import TimedEvent
 from ltlfleet.runtime.runner import RunResult, run
@@ -40,9 +47,23 @@ from ltlfleet.sim.world import RobotModel, SimModel
 from ltlfleet.transport.bus import Bus
 from ltlfleet.world import Workspace
 from ltlfleet.world.scenario import Scenario
-from ltlfleet.world.scenario_models import PersonSpec, RandomWalkMotion, ScriptedMotion
+from ltlfleet.world.scenario_models import (
+    PersonSpec,
+    RandomWalkMotion,
+    ScriptedMotion,
+    SocialForceMotion,
+)
 
-__all__ = ["Prepared", "RobotParts", "person_model", "prepare", "robot_parts", "run_scenario"]
+__all__ = [
+    "Prepared",
+    "RobotParts",
+    "person_model",
+    "person_seeds",
+    "prepare",
+    "robot_parts",
+    "run_scenario",
+    "social_walker",
+]
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -77,6 +98,8 @@ def person_model(spec: PersonSpec, ws: Workspace) -> PersonModel:
         motion = RandomWalk(
             Point(*m.start), area, _static_shapes(ws), m.speed_mps, m.turn_rate_radps
         )
+    elif isinstance(m, SocialForceMotion):
+        motion = social_walker(m, ws)
     else:
         motion = GoalSeeking(
             Point(*m.start),
@@ -89,6 +112,26 @@ def person_model(spec: PersonSpec, ws: Workspace) -> PersonModel:
             start_s=m.start_s,
         )
     return PersonModel(spec.name, spec.radius_m, motion)
+
+
+def person_seeds(sc: Scenario) -> tuple[int | None, ...]:
+    """Each person's own ``seed:`` (random and social walkers), None where derived."""
+    return tuple(
+        p.motion.seed if isinstance(p.motion, RandomWalkMotion | SocialForceMotion) else None
+        for p in sc.people
+    )
+
+
+def social_walker(m: SocialForceMotion, ws: Workspace) -> SocialForce:
+    """The social-force walker of a ``kind: social`` entry (obstacles and blocked regions
+    are its walls, with the workspace boundary)."""
+    return SocialForce(
+        Point(*m.start), ws.bounds, tuple(Point(x, y) for x, y in m.goals), _static_shapes(ws),
+        m.speed_mps, m.speed_max_mps, m.relaxation_time_s, m.people_strength_mps2,
+        m.people_range_m, m.robot_strength_mps2, m.robot_range_m, m.wall_strength_mps2,
+        m.wall_range_m, m.anisotropy, m.noise_mps2, patience_s=m.patience_s,
+        pause_s=m.pause_s, loop=m.loop, start_s=m.start_s,
+    )  # fmt: skip
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -192,12 +235,9 @@ def prepare(
     people = tuple(person_model(p, ws) for p in sc.people)
     model = SimModel(ws, tuple(robots), people, sc.dt_s)
     notes += shield_notes(sc, robots)
-    seeds = tuple(
-        p.motion.seed if isinstance(p.motion, RandomWalkMotion) else None for p in sc.people
-    )
     return Prepared(
         sc, model, tuple(contexts), tuple(plans), tuple(strategies), tuple(names), sources,
-        seeds, tuple(notes),
+        person_seeds(sc), tuple(notes),
     )  # fmt: skip
 
 

@@ -37,7 +37,7 @@ from ltlfleet.errors import FormatError, LtlfleetError
 from ltlfleet.geometry import Point, Pose
 from ltlfleet.planning import Plan, compile_robot_tasks, optimal_plan
 from ltlfleet.runtime.agent import Agent, TimedEvent
-from ltlfleet.runtime.setup import person_model, shield_notes
+from ltlfleet.runtime.setup import person_model, person_seeds, shield_notes
 from ltlfleet.runtime.tick_hook import TickHook
 from ltlfleet.runtime.tick_loop import RunResult, SourceTotals, TickCommands, run_ticks
 from ltlfleet.runtime.transport_stats import RobotTransport, TransportStats
@@ -49,7 +49,6 @@ from ltlfleet.transport.bus import LivelinessBus, wait_for_sample
 from ltlfleet.transport.wire import CommandMsg, SentCount, SimStatus, Topics, WorldView
 from ltlfleet.world.config import RuntimeParams
 from ltlfleet.world.scenario import Scenario
-from ltlfleet.world.scenario_models import RandomWalkMotion
 
 __all__ = ["RobotTransport", "SimServer", "TransportStats", "world_model"]
 
@@ -81,9 +80,7 @@ def world_model(sc: Scenario, *, strategy: str | None = None) -> WorldSide:
         plans.append(optimal_plan(task, sc.start_region(i), gamma=sc.gamma, robot=spec.name))
         names.append(f"{name}+mic" if spec.name in humans else name)
     people = tuple(person_model(p, ws) for p in sc.people)
-    seeds = tuple(
-        p.motion.seed if isinstance(p.motion, RandomWalkMotion) else None for p in sc.people
-    )
+    seeds = person_seeds(sc)
     model = SimModel(ws, tuple(robots), people, sc.dt_s)
     human_idx = frozenset(i for i, r in enumerate(sc.robots) if r.name in humans)
     return WorldSide(model, tuple(plans), tuple(names), seeds, human_idx)

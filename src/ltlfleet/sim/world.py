@@ -4,8 +4,9 @@
 models, time step); :class:`WorldState` is the state at one tick. :func:`step_world`
 applies one command per robot (saturated to its input set, its speed change bounded
 by ``a_max_mps2`` when the robot has one, integrated exactly),
-walks the people, and tracks each robot's region and Büchi set from the regions it
-actually enters -- the ground truth the report is computed from.
+walks the people (a social-force walker sees the other people and the robots as
+they were at the start of the step), and tracks each robot's region and Büchi set
+from the regions it actually enters -- the ground truth the report is computed from.
 
 Everything is pure and deterministic: randomness (random walkers) comes from the
 ``numpy.random.Generator`` passed in, people are stepped in a fixed order.
@@ -27,8 +28,15 @@ from ltlfleet.dynamics import (
     saturate,
     step_unicycle,
 )
-from ltlfleet.geometry import Pose
-from ltlfleet.humans.walkers import PersonModel, PersonState, initial_person_state, step_person
+from ltlfleet.geometry import MovingDisc, Pose
+from ltlfleet.humans.walkers import (
+    PersonModel,
+    PersonState,
+    SocialForce,
+    Surroundings,
+    initial_person_state,
+    step_person,
+)
 from ltlfleet.planning import Task
 from ltlfleet.world import Workspace
 
@@ -159,6 +167,26 @@ def initial_world(model: SimModel, rng: np.random.Generator) -> WorldState:
     return WorldState(0.0, 0, tuple(robots), people)
 
 
+def _surroundings(world: WorldState, model: SimModel) -> tuple[Surroundings | None, ...]:
+    """What each person sees at the start of the step: None for blind walkers, else every
+    other person and every robot as a moving disc (synchronous update, fixed order)."""
+    if not any(isinstance(p.motion, SocialForce) for p in model.people):
+        return (None,) * len(model.people)
+    robots = tuple(
+        MovingDisc(r.pose.x_m, r.pose.y_m, rm.footprint_radius_m, float(v[0]), float(v[1]))
+        for r, rm, v in zip(world.robots, model.robots, world.robot_velocity(), strict=True)
+    )
+    people = tuple(
+        MovingDisc(p.position.x_m, p.position.y_m, pm.radius_m, p.vx_mps, p.vy_mps)
+        for p, pm in zip(world.people, model.people, strict=True)
+    )
+    return tuple(
+        Surroundings(people[:k] + people[k + 1 :], robots)
+        if isinstance(pm.motion, SocialForce) else None
+        for k, pm in enumerate(model.people)
+    )  # fmt: skip
+
+
 def step_world(
     world: WorldState,
     commands: Sequence[Command],
@@ -193,8 +221,9 @@ def step_world(
         elif region is None:
             region = state.region  # off the map: keep the last region (reported as a collision)
         robots.append(RobotState(pose, u, region, buchi))
+    seen = _surroundings(world, model)
     people = tuple(
-        step_person(p, pm, dt, rng if person_rngs is None else person_rngs[k])
+        step_person(p, pm, dt, rng if person_rngs is None else person_rngs[k], seen[k])
         for k, (p, pm) in enumerate(zip(world.people, model.people, strict=True))
     )
     nxt = WorldState((world.step + 1) * dt, world.step + 1, tuple(robots), people)

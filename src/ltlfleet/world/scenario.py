@@ -18,7 +18,7 @@ from typing import Any, Literal
 from pydantic import Field, PrivateAttr, ValidationError, field_validator
 
 from ltlfleet.errors import BudgetExceededError, LtlSyntaxError, ScenarioError
-from ltlfleet.geometry import Point
+from ltlfleet.geometry import Point, distance_point_shape
 from ltlfleet.limits import DEFAULT_BUDGETS, Budgets
 from ltlfleet.logic import Formula, parse
 from ltlfleet.world.config import (
@@ -46,6 +46,7 @@ from ltlfleet.world.scenario_models import (
     RobotSpec,
     ScriptedMotion,
     ShapeSpec,
+    SocialForceMotion,
     WorkspaceSpec,
     _Frozen,
 )
@@ -291,7 +292,7 @@ def _people_problems(sc: Scenario, ws: Workspace) -> list[tuple[str, str]]:
         points: list[tuple[str, tuple[float, float]]] = []
         if isinstance(m, ScriptedMotion):
             points = [(f"waypoints[{j}]", w) for j, w in enumerate(m.waypoints)]
-        elif isinstance(m, GoalSeekingMotion):
+        elif isinstance(m, GoalSeekingMotion | SocialForceMotion):
             points = [("start", m.start)] + [(f"goals[{j}]", g) for j, g in enumerate(m.goals)]
         else:
             points = [("start", m.start)]
@@ -299,7 +300,23 @@ def _people_problems(sc: Scenario, ws: Workspace) -> list[tuple[str, str]]:
             if not (b.xmin_m <= x <= b.xmax_m and b.ymin_m <= y <= b.ymax_m):
                 why = f"({x:g}, {y:g}) is outside the workspace"
                 problems.append((f"people[{i}].motion.{key}", why))
+            elif isinstance(m, SocialForceMotion) and (why_not := _clear(x, y, person, ws)):
+                problems.append((f"people[{i}].motion.{key}", why_not))
     return problems
+
+
+def _clear(x: float, y: float, person: PersonSpec, ws: Workspace) -> str | None:
+    """Why a social walker's disc at (x, y) overlaps the boundary or an obstacle, or None:
+    its steps are projected to stay clear, so it must start (and aim) clear."""
+    b, r, p = ws.bounds, person.radius_m, Point(x, y)
+    if not (b.xmin_m + r <= x <= b.xmax_m - r and b.ymin_m + r <= y <= b.ymax_m - r):
+        return (f"({x:g}, {y:g}) is closer than radius_m {r:g} to the workspace boundary; "
+                "move it inward")  # fmt: skip
+    shapes = list(ws.obstacles) + [ws.regions[k].shape for k in sorted(ws.blocked)]
+    if any(distance_point_shape(p, o) <= r for o in shapes):
+        return (f"({x:g}, {y:g}) is within radius_m {r:g} of an obstacle or blocked region; "
+                "move it into free space")  # fmt: skip
+    return None
 
 
 def scenario_from_dict(
@@ -344,6 +361,7 @@ __all__ = [
     "Scenario",
     "ScriptedMotion",
     "ShapeSpec",
+    "SocialForceMotion",
     "WorkspaceSpec",
     "build_workspace",
     "check_sizes",

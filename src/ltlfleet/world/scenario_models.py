@@ -135,8 +135,42 @@ class GoalSeekingMotion(_Frozen):
     start_s: float = Field(0.0, ge=0)
 
 
+class SocialForceMotion(_Frozen):
+    """Helbing & Molnár's social forces: to each goal, away from people, robots and walls.
+
+    The table of parameters, units, defaults and references is in docs/scenarios.md.
+    """
+
+    kind: Literal["social"]
+    start: XY
+    goals: list[XY] = Field(default_factory=list, description="empty: drawn in free space")
+    speed_mps: float = Field(gt=0, le=50, description="desired walking speed v0")
+    speed_max_mps: float | None = Field(None, gt=0, le=50, description="default 1.3 v0")
+    relaxation_time_s: float = Field(0.5, gt=0, le=100)
+    people_strength_mps2: float = Field(2.0, ge=0, le=1000)
+    people_range_m: float = Field(0.3, gt=0, le=100)
+    robot_strength_mps2: float = Field(3.0, ge=0, le=1000)
+    robot_range_m: float = Field(0.4, gt=0, le=100)
+    wall_strength_mps2: float = Field(3.0, ge=0, le=1000)
+    wall_range_m: float = Field(0.15, gt=0, le=100)
+    anisotropy: float = Field(0.35, ge=0, le=1)
+    noise_mps2: float = Field(0.05, ge=0, le=100)
+    patience_s: float = Field(60.0, gt=0)
+    pause_s: float = Field(0.0, ge=0)
+    loop: bool = True
+    start_s: float = Field(0.0, ge=0)
+    seed: int | None = Field(None, ge=0, description="default: derived from the scenario seed")
+
+    @model_validator(mode="after")
+    def _cap(self) -> SocialForceMotion:
+        if self.speed_max_mps is not None and self.speed_max_mps < self.speed_mps:
+            raise ValueError("speed_max_mps must be at least speed_mps (or left out)")
+        return self
+
+
 Motion = Annotated[
-    ScriptedMotion | RandomWalkMotion | GoalSeekingMotion, Field(discriminator="kind")
+    ScriptedMotion | RandomWalkMotion | GoalSeekingMotion | SocialForceMotion,
+    Field(discriminator="kind"),
 ]
 
 

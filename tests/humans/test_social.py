@@ -116,10 +116,12 @@ def _crowd(seed: int, n_people: int = 5) -> list[list[PersonState]]:
     """Social walkers with drawn goals among obstacles and two robots crossing the hall."""
     rng = np.random.default_rng(seed)
     starts = [Point(0.5 + 1.0 * k, 0.4 if k % 2 else 3.6) for k in range(n_people)]
-    models = [PersonModel(f"p{k}", RADIUS, SocialForce(
-        s, HALL, (), _OBSTACLES, speed_mps=float(rng.uniform(0.3, 1.3)), pause_s=0.0,
-        noise_mps2=float(rng.uniform(0.0, 0.5))))  # fmt: skip
-        for k, s in enumerate(starts)]
+    models = [
+        PersonModel(f"p{k}", RADIUS, SocialForce(
+            s, HALL, (), _OBSTACLES, speed_mps=float(rng.uniform(0.3, 1.3)), pause_s=0.0,
+            noise_mps2=float(rng.uniform(0.0, 0.5))))
+        for k, s in enumerate(starts)
+    ]  # fmt: skip
     rngs = [np.random.default_rng([seed, k]) for k in range(n_people)]
     states = [initial_person_state(m, r) for m, r in zip(models, rngs, strict=True)]
     history = [states]
@@ -127,9 +129,9 @@ def _crowd(seed: int, n_people: int = 5) -> list[list[PersonState]]:
         x = (0.35 * t * DT) % 10.0
         robots = (MovingDisc(x, 2.0, 0.2, 0.35, 0.0), MovingDisc(10.0 - x, 1.0, 0.2, -0.35, 0.0))
         discs = [_disc(s) for s in states]
-        states = [step_person(s, m, DT, rngs[k], Surroundings(tuple(discs[:k] + discs[k + 1:]),
-                                                              robots))  # fmt: skip
-                  for k, (s, m) in enumerate(zip(states, models, strict=True))]
+        seen = [Surroundings(tuple(discs[:k] + discs[k + 1 :]), robots) for k in range(n_people)]
+        states = [step_person(s, m, DT, rngs[k], seen[k])
+                  for k, (s, m) in enumerate(zip(states, models, strict=True))]  # fmt: skip
         history.append(states)
     return history
 

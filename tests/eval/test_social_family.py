@@ -81,3 +81,16 @@ def test_bad_social_entries_name_the_key_and_the_fix(
         scenario_from_dict(_scenario(motion), source="s.yaml")
     msg = str(err.value)
     assert f"s.yaml: {where}" in msg and why in msg, msg
+
+
+def test_a_bad_social_file_is_one_line_and_exit_2(tmp_path: Any, capsys: Any) -> None:
+    import yaml
+
+    from ltlfleet.cli.main import main
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(_scenario({"start": [1.5, 1.5]})))
+    assert main(["plan", str(bad)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "people[0].motion.start" in err and "Traceback" not in err
+    assert len(err.splitlines()) == 1

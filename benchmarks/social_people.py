@@ -7,8 +7,8 @@ social walker draws its goals, goal-seeking's own drawn goals) and obstacles, th
 walks straight through robots and people alike. Everything else (robots, tasks,
 seeds) is the same. Printed per variant: robot-person contact onsets and their rate per
 robot-hour, person-person contact onsets (from the trace, onset = the two discs start
-to overlap), the smallest robot-person centre distance, cycles completed, and the
-wall-clock seconds.
+to overlap), the smallest robot-person centre distance, robots that completed a cycle,
+and the CPU seconds of the runs (process time, planning excluded).
 
     nice -n 15 python benchmarks/social_people.py --episodes 6 --duration 120
     python benchmarks/social_people.py --strategy nominal+noshield --json out.json
@@ -68,9 +68,9 @@ def _run(sc: Scenario, blind: bool) -> dict[str, Any]:
     prep = prepare(sc)
     if blind:
         prep = _blinded(prep)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     result = run_scenario(sc, prepared=prep)
-    wall = time.perf_counter() - t0
+    cpu = time.process_time() - t0
     report = build_report(result, sc)
     tot = report["totals"]
     people_xy = np.asarray(result.trace.people)
@@ -81,7 +81,7 @@ def _run(sc: Scenario, blind: bool) -> dict[str, Any]:
         "cycles": sum(r["suffix_cycles"] >= 1 for r in report["robots"]),
         "robots": len(sc.robots),
         "robot_hours": len(sc.robots) * sc.duration_s / 3600.0,
-        "wall_s": wall,
+        "cpu_s": cpu,
     }
 
 
@@ -102,7 +102,7 @@ def main() -> None:
             rows[name].append(_run(sc, name == "blind"))
     print(f"social family, {args.episodes} episodes x {args.duration:g} s, {args.strategy}")
     print("| people | robots | robot-person (per robot-hour) | person-person | "
-          "min robot-person m | cycle% | wall s |")  # fmt: skip
+          "min robot-person m | cycle% | CPU s |")  # fmt: skip
     print("|---|---|---|---|---|---|---|")
     out: dict[str, Any] = {"args": vars(args), "variants": {}}
     for name, rs in rows.items():
@@ -114,12 +114,12 @@ def main() -> None:
                    "person_person": sum(r["person_person"] for r in rs),
                    "min_robot_person_m": min(mins, default=None),
                    "cycle_pct": 100.0 * sum(r["cycles"] for r in rs) / n,
-                   "wall_s": sum(r["wall_s"] for r in rs), "episodes": rs}  # fmt: skip
+                   "cpu_s": sum(r["cpu_s"] for r in rs), "episodes": rs}  # fmt: skip
         out["variants"][name] = summary
         low = summary["min_robot_person_m"]
         print(f"| {name} | {n} | {rp} ({rp / rh:.2f}) | {summary['person_person']} | "
               f"{'-' if low is None else f'{low:.2f}'} | {summary['cycle_pct']:.1f} | "
-              f"{summary['wall_s']:.1f} |")  # fmt: skip
+              f"{summary['cpu_s']:.1f} |")  # fmt: skip
     if args.json:
         with open(args.json, "w", encoding="utf-8") as fh:
             json.dump(out, fh, indent=1)

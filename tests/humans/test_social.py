@@ -186,3 +186,17 @@ def test_the_simulator_shows_each_person_the_others() -> None:
         closest = min(closest, a.position.distance_to(b.position))
     assert closest > 2 * RADIUS + 0.1
     assert all(p.done for p in world.people)
+
+
+def test_blind_walkers_ignore_what_they_are_shown() -> None:
+    """Handing surroundings to the blind models changes nothing (old runs stay the same)."""
+    crowd = Surroundings((MovingDisc(2.0, 2.0, 0.25, 0.3, 0.0),), (MovingDisc(3.0, 2.0, 0.2),))
+    blind = _walker(False, Point(1, 2), Point(9, 2), 0.5)
+    for seen in (None, crowd):
+        rng = np.random.default_rng(0)
+        s = initial_person_state(blind, rng)
+        for _ in range(50):
+            s = step_person(s, blind, DT, rng, seen)
+        if seen is None:
+            alone = s
+    assert s == alone

@@ -40,7 +40,7 @@ def test_social_scenarios_are_valid_feasible_reproducible_and_social() -> None:
 
 
 def test_an_episode_of_the_family_runs_and_is_deterministic() -> None:
-    spec = EpisodeSpec("social", 0, 3, "local-comm", 15.0)
+    spec = EpisodeSpec("social", 0, 3, "local-comm", 10.0)
     rec = episode(spec)
     assert rec["error"] is None and rec["people"] >= 3
     assert rec == episode(spec)

@@ -15,6 +15,7 @@ import pytest
 from ltlfleet.automata.translate import translate
 from ltlfleet.dynamics import Command, UnicycleParams
 from ltlfleet.geometry import Box, MovingDisc, Point, Polygon, Pose, distance_point_shape
+from ltlfleet.humans.social import social_acceleration
 from ltlfleet.humans.walkers import (
     GoalSeeking,
     PersonModel,
@@ -200,3 +201,21 @@ def test_blind_walkers_ignore_what_they_are_shown() -> None:
         if seen is None:
             alone = s
     assert s == alone
+
+
+@pytest.mark.parametrize("d", [0.6, 1.0, 2.0])
+def test_between_standing_bodies_the_force_is_the_circular_exponential(d: float) -> None:
+    """Nobody moving: y = 0, so the ellipse is a circle and the force is A exp((r_i + r_j
+    - d) / B) straight away from the other (walls far away, isotropic, no goal)."""
+    far = Box(-1e3, -1e3, 1e3, 1e3)
+    spec = SocialForce(Point(0, 0), far, anisotropy=1.0, side_bias=0.0)
+    other = MovingDisc(d / math.sqrt(2), d / math.sqrt(2), 0.2)
+    ax, ay = social_acceleration(Point(0, 0), (0.0, 0.0), None, RADIUS, spec,
+                                 Surroundings((other,)))  # fmt: skip
+    expected = spec.people_strength_mps2 * math.exp((RADIUS + 0.2 - d) / spec.people_range_m)
+    assert math.hypot(ax, ay) == pytest.approx(expected, rel=1e-9)
+    assert ax == pytest.approx(ay) and ax < 0  # along the line, away from the other
+    robot = social_acceleration(Point(0, 0), (0.0, 0.0), None, RADIUS, spec,
+                                Surroundings((), (other,)))  # fmt: skip
+    strong = spec.robot_strength_mps2 * math.exp((RADIUS + 0.2 - d) / spec.robot_range_m)
+    assert math.hypot(*robot) == pytest.approx(strong, rel=1e-9)

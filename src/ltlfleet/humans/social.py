@@ -1,28 +1,35 @@
 """The social-force pedestrian model: people who steer to goals and avoid what they see.
 
 After Helbing & Molnár, "Social force model for pedestrian dynamics", Phys. Rev. E 51,
-4282 (1995), in the *circular* specification with an anisotropic weight of Helbing,
-Farkas & Vicsek, "Simulating dynamical features of escape panic", Nature 407, 487
-(2000), without their body (contact) forces. Per unit mass, person i feels
+4282 (1995), with their *elliptical* specification of the repulsion (in the
+relative-velocity form of Johansson, Helbing & Shukla, Adv. Complex Syst. 10, 271,
+2007) and the anisotropic weight of Helbing, Farkas & Vicsek, "Simulating dynamical
+features of escape panic", Nature 407, 487 (2000), without the latter's body (contact)
+forces. Per unit mass, person i feels
 
 * a **driving** force ``(v0 * e_i - v_i) / tau`` toward its goal (desired speed
   ``v0``, unit direction ``e_i`` to the goal, relaxation time ``tau``);
-* from every other person j and every robot k a **repulsion**
-  ``A * exp((r_i + r_j - d_ij) / B) * w(phi) * n_ji``, ``d_ij`` the centre distance,
-  ``n_ji`` the unit vector from j to i, ``w(phi) = lam + (1 - lam) (1 + cos phi) / 2``
-  with ``phi`` the angle between i's direction of motion and the direction to j, so what
-  lies ahead counts fully and what lies behind by ``lam`` (one ``A, B`` pair for
-  people, another for robots: people see robots in this model);
+* from every other person and every robot j a **repulsion**
+  ``A * exp((r_i + r_j - b) / B) * w(phi)`` along ``grad b``, where ``b`` is the
+  semi-minor axis of the ellipse through i with foci at j and at j moved by
+  ``y = (v_j - v_i) * anticipation_s`` (:func:`_semi_minor`), so a body closing in
+  is avoided early; ``w(phi) = lam + (1 - lam) (1 + cos phi) / 2`` with ``phi`` the
+  angle between i's direction of motion and the direction to j: what lies ahead counts
+  fully, what lies behind by ``lam``. One ``A, B`` pair for people, another for robots
+  (people see robots in this model);
 * from every static obstacle and each side of the workspace boundary a **wall**
-  repulsion ``A_w * exp((r_i - d_iW) / B_w) * n_Wi`` from the nearest point W;
-* a small seeded **fluctuation** (Helbing & Molnár's fluctuation term), normal with
-  standard deviation ``noise_mps2``, which breaks the exact symmetry of a head-on
-  encounter (without it, two people on one line push each other straight back).
+  repulsion ``A_w * exp((r_i - d_iW) / B_w)`` away from the nearest point W;
+* a share ``side_bias`` of each frontal repulsion turned to i's right (the
+  pass-on-the-right convention) and a small seeded **fluctuation** (Helbing & Molnár's
+  fluctuation term, standard deviation ``noise_mps2``): both break the exact symmetry
+  of a head-on encounter (without them, two people on one line push each other
+  straight back and stop face to face).
 
 The velocity is integrated by explicit Euler and capped at ``speed_max_mps`` (1.3 v0 by
 default, as in the 1995 paper). This module computes the force and the capped
 velocity only; goals, pauses and the projection that keeps a person out of obstacles
-and inside the bounds are in :mod:`ltlfleet.humans.walkers`.
+and inside the bounds are in :mod:`ltlfleet.humans.walkers`. Plain floats, not numpy:
+with 3-8 bodies per person the vector version was four times slower.
 """
 
 from __future__ import annotations

@@ -61,6 +61,20 @@ def test_a_social_entry_reads_with_its_defaults() -> None:
     walker = prepare(sc).model.people[0].motion
     assert isinstance(walker, SocialForce) and walker.cap_mps == pytest.approx(0.65)
     assert len(walker.obstacles) == 1  # the blocked cell R6 is a wall
+    # the file's defaults are the model's defaults, each key to its own parameter
+    ws = sc.workspace_model()
+    model_default = SocialForce(Point(3.5, 2.5), ws.bounds, (), walker.obstacles, speed_mps=0.5,
+                                pause_s=0.0)  # fmt: skip
+    assert walker == model_default
+    tuned = {"speed_max_mps": 0.9, "relaxation_time_s": 0.7, "people_strength_mps2": 1.1,
+             "people_range_m": 0.31, "robot_strength_mps2": 4.1, "robot_range_m": 0.41,
+             "wall_strength_mps2": 2.1, "wall_range_m": 0.11, "anisotropy": 0.5,
+             "noise_mps2": 0.01, "patience_s": 30.0, "pause_s": 2.0, "start_s": 1.0}  # fmt: skip
+    got = prepare(scenario_from_dict(_scenario({"start": [3.5, 2.5], **tuned}))).model
+    w = got.people[0].motion
+    assert isinstance(w, SocialForce)
+    names = {"relaxation_time_s": "relaxation_s"}
+    assert all(getattr(w, names.get(k, k)) == v for k, v in tuned.items())
 
 
 @pytest.mark.parametrize(

@@ -127,9 +127,12 @@ def social_walker(m: SocialForceMotion, ws: Workspace) -> SocialForce:
     are its walls, with the workspace boundary)."""
     return SocialForce(
         Point(*m.start), ws.bounds, tuple(Point(x, y) for x, y in m.goals), _static_shapes(ws),
-        m.speed_mps, m.speed_max_mps, m.relaxation_time_s, m.people_strength_mps2,
-        m.people_range_m, m.robot_strength_mps2, m.robot_range_m, m.wall_strength_mps2,
-        m.wall_range_m, m.anisotropy, m.noise_mps2, patience_s=m.patience_s,
+        speed_mps=m.speed_mps, speed_max_mps=m.speed_max_mps,
+        relaxation_s=m.relaxation_time_s,
+        people_strength_mps2=m.people_strength_mps2, people_range_m=m.people_range_m,
+        robot_strength_mps2=m.robot_strength_mps2, robot_range_m=m.robot_range_m,
+        wall_strength_mps2=m.wall_strength_mps2, wall_range_m=m.wall_range_m,
+        anisotropy=m.anisotropy, noise_mps2=m.noise_mps2, patience_s=m.patience_s,
         pause_s=m.pause_s, loop=m.loop, start_s=m.start_s,
     )  # fmt: skip
 

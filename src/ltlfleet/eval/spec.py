@@ -19,7 +19,7 @@ __all__ = ["BASELINES", "FAMILIES", "RECORD_SCHEMA", "STRATEGY_NAMES", "EpisodeS
            "parse_strategy"]
 
 RECORD_SCHEMA = "ltlfleet.eval/1"
-FAMILIES: tuple[str, ...] = ("grid", "corridor", "rooms", "crowd", "hil")
+FAMILIES: tuple[str, ...] = ("grid", "corridor", "rooms", "crowd", "hil", "social")
 STRATEGY_NAMES: tuple[str, ...] = ("nominal", "local-comm", "comm-free", "orca", "cbf")
 # BASELINES (world.config, so that a scenario file follows the same rule): shield=None
 # means the shield is off for them; "+shield" turns it on.

@@ -1,9 +1,12 @@
-"""``ltlfleet eval``: many seeded episodes per family x strategy, in parallel processes.
+"""``ltlfleet eval``: many seeded episodes per family x strategy, on local processes or Ray.
 
-Writes ``DIR/episodes.jsonl`` (one JSON record per episode, in a fixed order: the
-same file for any ``--workers``), ``DIR/scenarios/*.yaml`` (each episode's scenario,
-runnable with ``ltlfleet run`` and replayable with ``ltlfleet eval --replay FILE``)
-and ``DIR/summary.json``, and prints the summary table (columns: docs/evaluation.md).
+Writes ``DIR/episodes.jsonl`` (one JSON record per episode, sorted by episode id: the
+same file for any backend and any ``--workers``, timing aside), ``DIR/scenarios/*.yaml``
+(each episode's scenario, runnable with ``ltlfleet run`` and replayable with
+``ltlfleet eval --replay FILE``), ``DIR/summary.json``, ``DIR/episodes.parquet`` and
+``DIR/robots.parquet``, and prints the summary table (columns: docs/evaluation.md).
+Episodes already in ``DIR/episodes.jsonl`` are skipped (``--fresh`` starts over); the
+batch itself runs in :func:`ltlfleet.eval.batch.run_batch`.
 The exit status is 1 when some episode could not run (its record says why), else 0.
 """
 
@@ -12,7 +15,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import sys
 import time
 from pathlib import Path
@@ -30,8 +32,9 @@ from ltlfleet.cli._options import (
     positive_int,
     positive_seconds,
 )
-from ltlfleet.errors import ScenarioError
-from ltlfleet.eval import COLUMNS, FAMILIES, EpisodeSpec, parse_strategy, run_local, summarise
+from ltlfleet.errors import MissingExtraError, ScenarioError
+from ltlfleet.eval import COLUMNS, FAMILIES, EpisodeSpec, parse_strategy, summarise
+from ltlfleet.eval.batch import BatchResult, record_line, run_batch
 
 __all__ = ["build_specs", "register", "replay", "summary_table"]
 
@@ -80,7 +83,18 @@ def register(subparsers: Any) -> None:
         type=positive_int,
         default=os.cpu_count() or 1,
         metavar="N",
-        help="worker processes (default: the number of CPUs)",
+        help="worker processes, or the CPUs of a local Ray instance (default: the number of CPUs)",
+    )
+    p.add_argument(
+        "--ray",
+        action="store_true",
+        help="run the episodes on Ray: the cluster at RAY_ADDRESS if set, else a local "
+        "instance on this machine (needs the ray extra)",
+    )
+    p.add_argument(
+        "--fresh",
+        action="store_true",
+        help="start over: do not skip the episodes already in DIR/episodes.jsonl",
     )
     p.add_argument(
         "--out",
@@ -141,40 +155,35 @@ def summary_table(rows: list[dict[str, Any]], title: str) -> Table:
     return t
 
 
-def _line(record: dict[str, Any]) -> str:
-    return json.dumps(record, ensure_ascii=False, allow_nan=False)
-
-
-def _cpu_s() -> float:
-    own = resource.getrusage(resource.RUSAGE_SELF)
-    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
-
-
-def _run_batch(args: argparse.Namespace, specs: list[EpisodeSpec]) -> list[dict[str, Any]]:
-    out: Path = args.out
-    scen_dir = out / "scenarios"
-    try:
-        scen_dir.mkdir(parents=True, exist_ok=True)
-        jsonl = (out / "episodes.jsonl").open("w", encoding="utf-8")
-    except OSError as exc:
-        raise ScenarioError(f"cannot write to {out}: {exc}") from None
-    records: list[dict[str, Any]] = []
+def _run_batch(args: argparse.Namespace, specs: list[EpisodeSpec]) -> BatchResult:
     console = None if args.quiet else Console(stderr=True)
     columns = (TextColumn("episodes"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
-    with jsonl, Progress(*columns, console=console, disable=console is None) as bar:
+    with Progress(*columns, console=console, disable=console is None) as bar:
         task = bar.add_task("eval", total=len(specs))
-        outcomes = run_local(specs, workers=args.workers,
-                             on_done=lambda _k: bar.advance(task))  # fmt: skip
-        for spec, (record, text) in zip(specs, outcomes, strict=True):
-            if text is not None:
-                name = f"{spec.family}-{spec.index:04d}-{spec.variant}.yaml"
-                (scen_dir / name).write_text(text, encoding="utf-8")
-                record["scenario_file"] = f"scenarios/{name}"
-            jsonl.write(_line(record) + "\n")
-            jsonl.flush()
-            records.append(record)
-    return records
+        return run_batch(specs, args.out, backend="ray" if args.ray else "local",
+                         workers=args.workers, fresh=args.fresh,
+                         on_done=lambda _rec: bar.advance(task))  # fmt: skip
+
+
+def _say_resumed(res: BatchResult, out: Path) -> None:
+    if res.dropped_tail:
+        print(f"{out / 'episodes.jsonl'}: dropped a truncated last line (a killed run); "
+              "its episode was run again", file=sys.stderr)  # fmt: skip
+    if res.skipped:
+        print(f"skipped {res.skipped} episodes already in {out / 'episodes.jsonl'} "
+              "(--fresh to run them again)", file=sys.stderr)  # fmt: skip
+    if res.others:
+        print(f"kept {res.others} records of other episodes in {out / 'episodes.jsonl'}",
+              file=sys.stderr)  # fmt: skip
+
+
+def _write_parquet(records: tuple[dict[str, Any], ...], out: Path) -> None:
+    from ltlfleet.eval.parquet import write_parquet
+
+    try:
+        write_parquet(records, out)
+    except MissingExtraError as exc:
+        print(f"skipped the Parquet files: {exc}", file=sys.stderr)
 
 
 def replay(path: Path, budgets: dict[str, int] | None = None) -> dict[str, Any]:
@@ -196,25 +205,29 @@ def replay(path: Path, budgets: dict[str, int] | None = None) -> dict[str, Any]:
 def _handler(args: argparse.Namespace) -> int:
     if args.replay is not None:
         record = replay(args.replay, budget_overrides(args))
-        print(_line(record))
+        print(record_line(record))
         if not args.quiet:
             table_console().print(summary_table(summarise([record]), f"replay of {args.replay}"))
         return 1 if record.get("error") else 0
     if args.workers < 1:
         raise ScenarioError(f"--workers must be at least 1, got {args.workers}")
     specs = build_specs(args.families, args.strategies, args.episodes, args.seed, args.duration)
-    wall0, cpu0 = time.perf_counter(), _cpu_s()
-    records = _run_batch(args, specs)
-    wall, cpu = time.perf_counter() - wall0, _cpu_s() - cpu0
-    rows = summarise(records)
-    summary = {"episodes": len(records), "rows": rows}
+    wall0 = time.perf_counter()
+    res = _run_batch(args, specs)
+    wall = time.perf_counter() - wall0
+    _say_resumed(res, args.out)
+    rows = summarise(res.records)
+    summary = {"episodes": len(res.records), "rows": rows}
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", "utf-8")
+    _write_parquet(res.records, args.out)
     if not args.quiet:
-        title = f"{len(records)} episodes, {args.duration:g} s each, seed {args.seed}"
+        title = f"{len(res.records)} episodes, {args.duration:g} s each, seed {args.seed}"
         table_console().print(summary_table(rows, title))
-    errors = sum(1 for r in records if r.get("error"))
-    rate = len(records) / (cpu / 60.0) if cpu > 0 else float("nan")
-    print(f"{len(records)} episodes ({errors} failed) in {wall:.1f} s wall, {cpu:.1f} s CPU: "
-          f"{rate:.2f} episodes per CPU-minute", file=sys.stderr)  # fmt: skip
+    errors = sum(1 for r in res.records if r.get("error"))
+    cpu = sum(r["timing"]["cpu_s"] for r in res.ran)
+    rate = f"{len(res.ran) / (cpu / 60.0):.2f}" if cpu > 0 else "-"
+    print(f"{len(res.ran)} episodes run ({errors} of {len(res.records)} records failed) in "
+          f"{wall:.1f} s wall, {cpu:.1f} s worker CPU: {rate} episodes per CPU-minute",
+          file=sys.stderr)  # fmt: skip
     print(f"records: {args.out / 'episodes.jsonl'}")
     return 1 if errors else 0

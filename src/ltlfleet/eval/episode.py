@@ -20,7 +20,15 @@ from ltlfleet.io.report import build_report
 from ltlfleet.runtime.setup import run_scenario
 from ltlfleet.world.scenario import Scenario, scenario_from_dict
 
-__all__ = ["HEADER", "apply_spec", "episode", "episode_scenario", "run_episode", "scenario_text"]
+__all__ = [
+    "HEADER",
+    "apply_spec",
+    "episode",
+    "episode_scenario",
+    "error_record",
+    "run_episode",
+    "scenario_text",
+]
 
 HEADER = "# ltlfleet-eval: "
 # report keys left out of a record's robots: long lists, kept in report.json only
@@ -60,6 +68,7 @@ def run_episode(sc: Scenario, spec: EpisodeSpec, meta: dict[str, Any]) -> dict[s
     """Simulate ``sc`` and condense its report into the episode record."""
     base: dict[str, Any] = {
         "schema": RECORD_SCHEMA,
+        "id": spec.id,
         "spec": spec.to_dict(),
         "variant": spec.variant,
         "scenario": sc.name,
@@ -78,13 +87,19 @@ def run_episode(sc: Scenario, spec: EpisodeSpec, meta: dict[str, Any]) -> dict[s
     return {**base, "error": None, "totals": report["totals"], "per_robot": per_robot}
 
 
+def error_record(spec: EpisodeSpec, exc: Exception) -> dict[str, Any]:
+    """The record of an episode whose scenario could not be made (``error`` says why)."""
+    return {"schema": RECORD_SCHEMA, "id": spec.id, "spec": spec.to_dict(),
+            "variant": spec.variant, "error": f"{type(exc).__name__}: {exc}", "totals": {},
+            "per_robot": []}  # fmt: skip
+
+
 def episode(spec: EpisodeSpec) -> dict[str, Any]:
     """The record of one episode (JSON-able; a function of ``spec`` alone)."""
     try:
         sc, _, meta = episode_scenario(spec)
     except Exception as exc:  # recorded, not raised (see run_episode)
-        return {"schema": RECORD_SCHEMA, "spec": spec.to_dict(), "variant": spec.variant,
-                "error": f"{type(exc).__name__}: {exc}", "totals": {}, "per_robot": []}  # fmt: skip
+        return error_record(spec, exc)
     return run_episode(sc, spec, meta)
 
 

@@ -64,6 +64,19 @@ class EpisodeSpec:
         return out
 
     @property
+    def id(self) -> str:
+        """The episode id, ``family-index-variant`` (``grid-0003-local-comm``): unique within
+        a batch, stored in the record, the key that resuming and sorting go by."""
+        return f"{self.family}-{self.index:04d}-{self.variant}"
+
+    @property
+    def sort_key(self) -> tuple[int, str, int, str]:
+        """The order of records in ``episodes.jsonl``: family (in :data:`FAMILIES` order),
+        then index (numerically), then variant; the same order as :attr:`id` names them."""
+        rank = FAMILIES.index(self.family) if self.family in FAMILIES else len(FAMILIES)
+        return (rank, self.family, self.index, self.variant)
+
+    @property
     def scenario_seed(self) -> int:
         """The seed of the generated scenario (the same for every strategy of an index)."""
         return self.seed * 100_003 + self.index

@@ -10,7 +10,7 @@ import pytest
 
 from ltlfleet.cli.main import COMMANDS, build_parser
 
-HEAVY = ("numpy", "scipy", "pydantic", "matplotlib", "casadi")
+HEAVY = ("numpy", "scipy", "pydantic", "matplotlib", "casadi", "ray", "pyarrow")
 
 _PROBE = """
 import contextlib, io, sys

@@ -9,7 +9,14 @@ import pytest
 
 from ltlfleet.cli.main import main
 from ltlfleet.errors import ScenarioError
-from ltlfleet.eval import EpisodeSpec, episode, parse_strategy, run_local, summarise
+from ltlfleet.eval import (
+    EpisodeSpec,
+    episode,
+    parse_strategy,
+    run_local,
+    summarise,
+    without_timing,
+)
 
 SPECS = [
     EpisodeSpec("grid", 0, 7, "nominal", 3.0),
@@ -78,7 +85,7 @@ def test_cli_batch_then_replay(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert main(["eval", "--replay", str(out / first["scenario_file"]), "--quiet"]) == 0
     replayed = json.loads(capsys.readouterr().out)
     replayed["scenario_file"] = first["scenario_file"]
-    assert replayed == first
+    assert replayed == without_timing(first)
     # the kept file is an ordinary scenario too
     assert main(["run", str(out / first["scenario_file"]), "--quiet", "--duration", "1",
                  "--out", str(tmp_path / "run")]) == 0  # fmt: skip

@@ -17,6 +17,8 @@ worker because a remote engine's workers are not children of the driver
 
 from __future__ import annotations
 
+import os
+import socket
 import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -39,7 +41,7 @@ __all__ = [
 ]
 
 Outcome = tuple[dict[str, Any], str | None]  # (record, text of the kept scenario file)
-TIMING_KEY = "timing"  # {"backend", "cpu_s", "wall_s"}: ignored when records are compared
+TIMING_KEY = "timing"  # {"backend", "worker", "cpu_s", "wall_s"}: ignored in comparisons
 
 
 def run_kept(spec: EpisodeSpec) -> Outcome:
@@ -53,12 +55,13 @@ def run_kept(spec: EpisodeSpec) -> Outcome:
 
 def run_timed(spec: EpisodeSpec, backend: str) -> Outcome:
     """:func:`run_kept` with ``record["timing"]``: this worker's CPU seconds (all its
-    threads, ``time.process_time``) and wall seconds spent on the episode, and the
-    backend's name."""
+    threads, ``time.process_time``) and wall seconds spent on the episode, the backend's
+    name and the worker that ran it (``host:pid``)."""
     cpu0, wall0 = time.process_time(), time.perf_counter()
     record, text = run_kept(spec)
     record[TIMING_KEY] = {
         "backend": backend,
+        "worker": f"{socket.gethostname()}:{os.getpid()}",
         "cpu_s": round(time.process_time() - cpu0, 4),
         "wall_s": round(time.perf_counter() - wall0, 4),
     }

@@ -1,0 +1,156 @@
+"""Backends of ``ltlfleet eval``: Ray gives the local records, resuming, Parquet files.
+
+One local Ray instance for the module (``ray.init(num_cpus=2)`` through
+``start_local``: starting Ray takes seconds) and one small batch of 4 episodes of
+10 simulated seconds, run once on the local backend and once on Ray.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from ltlfleet.cli.main import main
+from ltlfleet.eval import EpisodeSpec, run_batch, without_timing
+from ltlfleet.eval.ray_backend import LOOPBACK, start_local
+
+# 2 families x 2 strategies x 1 scenario: 4 episodes
+BATCH = ["--families", "corridor,grid", "--strategies", "nominal,local-comm", "--episodes",
+         "1", "--duration", "10", "--seed", "3", "--quiet"]  # fmt: skip
+SPECS = [EpisodeSpec(f, 0, 3, s, 10.0)
+         for f in ("corridor", "grid") for s in ("nominal", "local-comm")]  # fmt: skip
+
+
+def _records(path: Path) -> list[dict[str, Any]]:
+    return [json.loads(line) for line in path.read_text(encoding="utf-8").splitlines()]
+
+
+@pytest.fixture(scope="module")
+def ray_instance() -> Iterator[Any]:
+    ray = start_local(2)
+    yield ray
+    ray.shutdown()
+
+
+@pytest.fixture(scope="module")
+def local_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("local")
+    assert main(["eval", *BATCH, "--workers", "1", "--out", str(out)]) == 0
+    return out
+
+
+def test_ray_gives_the_local_records_episode_for_episode(
+    ray_instance: Any, local_dir: Path, tmp_path: Path
+) -> None:
+    assert ray_instance.is_initialized()
+    node = ray_instance.nodes()[0]["NodeManagerAddress"]
+    assert node == LOOPBACK  # the local instance stays on this machine
+    assert main(["eval", *BATCH, "--ray", "--workers", "2", "--out", str(tmp_path)]) == 0
+    local, remote = _records(local_dir / "episodes.jsonl"), _records(tmp_path / "episodes.jsonl")
+    assert [without_timing(r) for r in remote] == [without_timing(r) for r in local]
+    # sorted by episode id: family in FAMILIES order (grid first), index, variant
+    ids = ["grid-0000-local-comm", "grid-0000-nominal", "corridor-0000-local-comm",
+           "corridor-0000-nominal"]  # fmt: skip
+    assert [r["id"] for r in local] == ids
+    assert all(r["error"] is None and r["per_robot"] for r in local)
+    assert {r["timing"]["backend"] for r in local} == {"local"}
+    assert {r["timing"]["backend"] for r in remote} == {"ray"}
+    # Ray ran them in its own worker processes, and their CPU time is in the records
+    me = f":{os.getpid()}"
+    assert all(not r["timing"]["worker"].endswith(me) for r in remote)
+    assert all(r["timing"]["cpu_s"] > 0 and r["timing"]["wall_s"] > 0 for r in remote)
+    assert (tmp_path / "scenarios" / "grid-0000-nominal.yaml").is_file()
+
+
+def test_resume_skips_done_episodes_and_recovers_a_truncated_line(
+    local_dir: Path, tmp_path: Path
+) -> None:
+    lines = (local_dir / "episodes.jsonl").read_text(encoding="utf-8").splitlines()
+    # a killed run: two episodes done (out of order), the third cut off while written
+    cut = lines[1][: len(lines[1]) // 2]
+    (tmp_path / "episodes.jsonl").write_text(f"{lines[3]}\n{lines[0]}\n{cut}", encoding="utf-8")
+    finished: list[str] = []
+    res = run_batch(SPECS, tmp_path, workers=1, on_done=lambda rec: finished.append(rec["id"]))
+    assert res.skipped == 2 and res.dropped_tail and res.others == 0
+    want = [json.loads(x)["id"] for x in (lines[1], lines[2])]
+    assert sorted(finished) == sorted(want) == sorted(r["id"] for r in res.ran)
+    got = (tmp_path / "episodes.jsonl").read_text(encoding="utf-8").splitlines()
+    assert [without_timing(json.loads(x)) for x in got] == [
+        without_timing(json.loads(x)) for x in lines
+    ]
+    assert got[0] == lines[0] and got[3] == lines[3]  # the skipped ones kept as they were
+    assert list(res.records) == [json.loads(x) for x in got]
+
+
+def test_cli_says_what_it_skipped(
+    local_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    shutil.copy(local_dir / "episodes.jsonl", tmp_path / "episodes.jsonl")
+    before = (tmp_path / "episodes.jsonl").read_text(encoding="utf-8")
+    capsys.readouterr()
+    assert main(["eval", *BATCH, "--out", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    assert "skipped 4 episodes already in" in err and "0 episodes run" in err
+    assert (tmp_path / "episodes.jsonl").read_text(encoding="utf-8") == before
+
+
+def test_a_results_file_of_another_batch_is_refused(
+    local_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    lines = (local_dir / "episodes.jsonl").read_text(encoding="utf-8").splitlines()
+    (tmp_path / "episodes.jsonl").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    capsys.readouterr()
+    assert main(["eval", *BATCH, "--duration", "5", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "duration_s 10.0 (asked: 5.0)" in err and "--fresh" in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    bad = [lines[0], "{not json", *lines[1:]]
+    (tmp_path / "episodes.jsonl").write_text("\n".join(bad) + "\n", encoding="utf-8")
+    assert main(["eval", *BATCH, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "episodes.jsonl:2: not a JSON record" in err
+    assert (tmp_path / "episodes.jsonl").read_text(encoding="utf-8").count("{not json") == 1
+
+
+def test_parquet_files_round_trip(local_dir: Path) -> None:
+    import pyarrow.parquet as pq
+
+    records = _records(local_dir / "episodes.jsonl")
+    eps = pq.read_table(local_dir / "episodes.parquet").to_pylist()
+    assert [e["id"] for e in eps] == [r["id"] for r in records]
+    for e, r in zip(eps, records, strict=True):
+        assert e["spec.family"] == r["spec"]["family"] and e["variant"] == r["variant"]
+        assert e["spec.duration_s"] == 10.0 and e["robots"] == r["robots"]
+        assert e["totals.collisions"] == r["totals"]["collisions"]
+        assert e["totals.collisions_by_kind.person"] == r["totals"]["collisions_by_kind"]["person"]
+        assert e["timing.cpu_s"] == r["timing"]["cpu_s"]
+    robots = pq.read_table(local_dir / "robots.parquet").to_pylist()
+    assert len(robots) == sum(r["robots"] for r in records)
+    expect = [(r["id"], p["name"], p["suffix_cycles"]) for r in records for p in r["per_robot"]]
+    assert [(x["id"], x["name"], x["suffix_cycles"]) for x in robots] == expect
+
+
+def test_missing_extras_are_named(
+    local_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:  # fmt: skip
+    monkeypatch.setitem(sys.modules, "ray", None)  # import ray -> ImportError
+    capsys.readouterr()
+    assert main(["eval", *BATCH, "--ray", "--out", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err
+    assert "pip install 'ltlfleet[ray]'" in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+    shutil.copy(local_dir / "episodes.jsonl", tmp_path / "episodes.jsonl")
+    monkeypatch.setitem(sys.modules, "pyarrow", None)
+    monkeypatch.setitem(sys.modules, "pyarrow.parquet", None)
+    assert main(["eval", *BATCH, "--out", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    assert "skipped the Parquet files" in err and "pip install 'ltlfleet[parquet]'" in err
+    assert not (tmp_path / "episodes.parquet").exists()

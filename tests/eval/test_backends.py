@@ -154,3 +154,32 @@ def test_missing_extras_are_named(
     err = capsys.readouterr().err
     assert "skipped the Parquet files" in err and "pip install 'ltlfleet[parquet]'" in err
     assert not (tmp_path / "episodes.parquet").exists()
+
+
+def test_parquet_flattening_of_uneven_records(tmp_path: Path) -> None:
+    import pyarrow.parquet as pq
+
+    from ltlfleet.eval.parquet import write_parquet
+
+    ok = {"id": "grid-0000-nominal", "spec": {"family": "grid", "index": 0}, "variant": "nominal",
+          "meta": {"swap": True, "target": "person"}, "error": None,
+          "totals": {"collisions": 1, "event_counts": {"replan": 2}},
+          "per_robot": [{"name": "r0", "collisions_by_kind": {"robot": 1}}]}  # fmt: skip
+    other = {"id": "grid-0001-nominal", "spec": {"family": "grid", "index": 1},
+             "variant": "nominal", "meta": {"target": 3}, "error": None,
+             "totals": {"collisions": 0, "event_counts": {"shield": 4}},
+             "per_robot": [{"name": "r0", "extra": [1, 2]}]}  # fmt: skip
+    broken = {"id": "grid-0002-nominal", "spec": {"family": "grid", "index": 2},
+              "variant": "nominal", "error": "ScenarioError: x", "totals": {},
+              "per_robot": []}  # fmt: skip
+    write_parquet([ok, other, broken], tmp_path)
+    eps = pq.read_table(tmp_path / "episodes.parquet").to_pydict()
+    assert eps["meta.swap"] == [True, None, None]  # missing: null
+    assert eps["meta.target"] == ['"person"', "3", None]  # mixed types: JSON text
+    assert eps["totals.event_counts.replan"] == [2, 0, None]  # no such event: 0
+    assert eps["totals.event_counts.shield"] == [0, 4, None]
+    assert eps["error"] == [None, None, "ScenarioError: x"]
+    robots = pq.read_table(tmp_path / "robots.parquet").to_pydict()
+    assert robots["id"] == ["grid-0000-nominal", "grid-0001-nominal"]
+    assert robots["collisions_by_kind.robot"] == [1, None]
+    assert robots["extra"] == [None, "[1, 2]"]  # a list: its JSON text

@@ -40,12 +40,21 @@ def _flatten(prefix: str, value: Any, out: dict[str, Any]) -> None:
 
 
 def episode_rows(records: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
-    """One flat row per record: its scalar fields, then spec/meta/totals/timing by path."""
+    """One flat row per record: its scalar fields, then spec/meta/totals/timing by path.
+
+    ``totals.event_counts`` gets one column per event kind of the batch, 0 where an
+    episode that ran had none of that kind (null where it did not run).
+    """
+    recs = list(records)
+    kinds = sorted({k for r in recs for k in (r.get("totals") or {}).get("event_counts", {})})
     rows = []
-    for rec in records:
+    for rec in recs:
         row: dict[str, Any] = {k: rec.get(k) for k in _EPISODE_KEYS}
         for key in _NESTED:
-            _flatten(key, rec.get(key) or {}, row)
+            value = dict(rec.get(key) or {})
+            if key == "totals" and "event_counts" in value:
+                value["event_counts"] = {k: value["event_counts"].get(k, 0) for k in kinds}
+            _flatten(key, value, row)
         rows.append(row)
     return rows
 
@@ -66,17 +75,23 @@ def robot_rows(records: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 def _columns(rows: Sequence[dict[str, Any]]) -> dict[str, list[Any]]:
+    """The columns of ``rows``, grouped by their first path segment in the order the
+    groups first occur (so ``meta.rooms`` sits with ``meta.family`` whatever the rows)."""
     names: dict[str, None] = {}
     for row in rows:
         names.update(dict.fromkeys(row))
-    return {name: [row.get(name) for row in rows] for name in names}
+    groups = list(dict.fromkeys(n.split(".", 1)[0] for n in names))
+    ordered = sorted(names, key=lambda n: groups.index(n.split(".", 1)[0]))
+    return {name: [row.get(name) for row in rows] for name in ordered}
 
 
 def _table(pa: Any, rows: Sequence[dict[str, Any]]) -> Any:
+    types = {"error": pa.string(), "scenario_file": pa.string(), "shield": pa.bool_(),
+             "spec.shield": pa.bool_()}  # fmt: skip  (null-only columns keep their type)
     arrays = {}
     for name, values in _columns(rows).items():
         try:
-            arrays[name] = pa.array(values)
+            arrays[name] = pa.array(values, type=types.get(name))
         except (pa.ArrowInvalid, pa.ArrowTypeError):  # mixed types: keep the JSON text
             arrays[name] = pa.array([None if v is None else json.dumps(v) for v in values])
     return pa.table(arrays) if arrays else pa.table({"id": pa.array([], pa.string())})

@@ -28,6 +28,40 @@ SPECS = [EpisodeSpec(f, 0, 3, s, 10.0)
          for f in ("corridor", "grid") for s in ("nominal", "local-comm")]  # fmt: skip
 
 
+def _descendants(root: int) -> set[int]:
+    parent = {}
+    for entry in os.listdir("/proc"):
+        try:
+            with open(f"/proc/{entry}/stat", encoding="utf-8") as fh:
+                parent[int(entry)] = int(fh.read().rsplit(")", 1)[1].split()[1])
+        except (OSError, ValueError):
+            continue
+    out, frontier = set(), {root}
+    while frontier:
+        frontier = {p for p, pp in parent.items() if pp in frontier} - out
+        out |= frontier
+    return out
+
+
+def _listening_addresses(pids: set[int]) -> set[str]:
+    """The local addresses (hex, as /proc/net/tcp* writes them) the processes listen on."""
+    inodes = set()
+    for pid in pids:
+        try:
+            links = [os.readlink(f"/proc/{pid}/fd/{fd}") for fd in os.listdir(f"/proc/{pid}/fd")]
+        except OSError:
+            continue
+        inodes |= {x[8:-1] for x in links if x.startswith("socket:[")}
+    out = set()
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        with open(table, encoding="utf-8") as fh:
+            for line in fh.read().splitlines()[1:]:
+                f = line.split()
+                if f[3] == "0A" and f[9] in inodes:  # state LISTEN, one of theirs
+                    out.add(f[1].split(":")[0])
+    return out
+
+
 def _records(path: Path) -> list[dict[str, Any]]:
     return [json.loads(line) for line in path.read_text(encoding="utf-8").splitlines()]
 
@@ -51,7 +85,10 @@ def test_ray_gives_the_local_records_episode_for_episode(
 ) -> None:
     assert ray_instance.is_initialized()
     node = ray_instance.nodes()[0]["NodeManagerAddress"]
-    assert node == LOOPBACK  # the local instance stays on this machine
+    assert node == LOOPBACK  # the local instance stays on this machine: every Ray
+    listening = _listening_addresses(_descendants(os.getpid()))  # service on loopback
+    loopback = {"0100007F", "0000000000000000FFFF00000100007F", "00000000000000000000000001000000"}
+    assert listening and listening <= loopback, listening
     assert main(["eval", *BATCH, "--ray", "--workers", "2", "--out", str(tmp_path)]) == 0
     local, remote = _records(local_dir / "episodes.jsonl"), _records(tmp_path / "episodes.jsonl")
     assert [without_timing(r) for r in remote] == [without_timing(r) for r in local]

@@ -114,7 +114,9 @@ def test_resume_skips_done_episodes_and_recovers_a_truncated_line(
     cut = lines[1][: len(lines[1]) // 2]
     (tmp_path / "episodes.jsonl").write_text(f"{lines[3]}\n{lines[0]}\n{cut}", encoding="utf-8")
     finished: list[str] = []
-    res = run_batch(SPECS, tmp_path, workers=1, on_done=lambda rec: finished.append(rec["id"]))
+    res = run_batch(SPECS, tmp_path, workers=1, on_skip=finished.append,
+                    on_done=lambda rec: finished.append(rec["id"]))  # fmt: skip
+    assert finished.pop(0) == 2  # the progress starts at the skipped episodes
     assert res.skipped == 2 and res.dropped_tail and res.others == 0
     want = [json.loads(x)["id"] for x in (lines[1], lines[2])]
     assert sorted(finished) == sorted(want) == sorted(r["id"] for r in res.ran)

@@ -162,6 +162,7 @@ def _run_batch(args: argparse.Namespace, specs: list[EpisodeSpec]) -> BatchResul
         task = bar.add_task("eval", total=len(specs))
         return run_batch(specs, args.out, backend="ray" if args.ray else "local",
                          workers=args.workers, fresh=args.fresh,
+                         on_skip=lambda n: bar.update(task, completed=n),
                          on_done=lambda _rec: bar.advance(task))  # fmt: skip
 
 

@@ -160,9 +160,11 @@ def run_batch(
     workers: int = 1,
     fresh: bool = False,
     on_done: Callable[[dict[str, Any]], None] | None = None,
+    on_skip: Callable[[int], None] | None = None,
 ) -> BatchResult:
     """Run the episodes of ``specs`` not yet in ``out/episodes.jsonl`` (all with
-    ``fresh``) on ``backend``; ``on_done(record)`` after each finishes."""
+    ``fresh``) on ``backend``; ``on_skip(n)`` once with the number skipped (before any
+    runs), ``on_done(record)`` after each episode finishes."""
     ids = {s.id for s in specs}
     if len(ids) != len(specs):
         raise ScenarioError("the batch names an episode twice (a strategy given twice?)")
@@ -176,6 +178,8 @@ def run_batch(
     _check_same_specs(specs, done, path)
     todo = [s for s in specs if s.id not in done]
     write_records(path, done.values())  # drops a truncated tail before appending
+    if on_skip is not None:
+        on_skip(len(specs) - len(todo))
     ran: list[dict[str, Any]] = []
     with path.open("a", encoding="utf-8") as fh:
         for record, text in iter_backend(backend, todo, workers=workers):

@@ -25,6 +25,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from ltlfleet.cli._console import table_console
+from ltlfleet.cli._eval_report import add_report_arguments, report_from_records, write_batch_report
 from ltlfleet.cli._options import (
     add_budget_argument,
     budget_overrides,
@@ -111,6 +112,7 @@ def register(subparsers: Any) -> None:
         help="rerun one kept scenario file and print its record",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar or table")
+    add_report_arguments(p)
     add_budget_argument(p)
     p.set_defaults(func=_handler)  # fmt: skip
 
@@ -204,6 +206,9 @@ def replay(path: Path, budgets: dict[str, int] | None = None) -> dict[str, Any]:
 
 
 def _handler(args: argparse.Namespace) -> int:
+    status = report_from_records(args)
+    if status is not None:
+        return status
     if args.replay is not None:
         record = replay(args.replay, budget_overrides(args))
         print(record_line(record))
@@ -231,4 +236,7 @@ def _handler(args: argparse.Namespace) -> int:
           f"{wall:.1f} s wall, {cpu:.1f} s worker CPU: {rate} episodes per CPU-minute",
           file=sys.stderr)  # fmt: skip
     print(f"records: {args.out / 'episodes.jsonl'}")
+    if args.report is not None:
+        source = str(args.out / "episodes.jsonl")
+        print(f"report: {write_batch_report(args.report, list(res.records), source)}")
     return 1 if errors else 0

@@ -18,8 +18,9 @@ from typing import Any
 import pytest
 
 from ltlfleet.cli.main import main
+from ltlfleet.errors import LtlfleetError
 from ltlfleet.eval import EpisodeSpec, run_batch, without_timing
-from ltlfleet.eval.ray_backend import LOOPBACK, start_local
+from ltlfleet.eval.ray_backend import LOOPBACK, check_reachable, start_local
 
 # 2 families x 2 strategies x 1 scenario: 4 episodes
 BATCH = ["--families", "corridor,grid", "--strategies", "nominal,local-comm", "--episodes",
@@ -222,3 +223,9 @@ def test_parquet_flattening_of_uneven_records(tmp_path: Path) -> None:
     assert robots["id"] == ["grid-0000-nominal", "grid-0001-nominal"]
     assert robots["collisions_by_kind.robot"] == [1, None]
     assert robots["extra"] == [None, "[1, 2]"]  # a list: its JSON text
+
+
+def test_an_unreachable_ray_address_fails_at_once() -> None:
+    with pytest.raises(LtlfleetError, match=r"RAY_ADDRESS=127\.0\.0\.1:1 .*ray start --head"):
+        check_reachable("127.0.0.1:1")  # loopback, nothing listens on port 1
+    check_reachable("auto")  # other forms are Ray's to resolve

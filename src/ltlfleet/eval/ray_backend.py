@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import logging
 import os
+import re
+import socket
 import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
@@ -28,7 +30,7 @@ from ltlfleet.errors import LtlfleetError, ScenarioError
 from ltlfleet.eval.local import Outcome, run_timed
 from ltlfleet.eval.spec import EpisodeSpec
 
-__all__ = ["LOOPBACK", "iter_ray", "ray_session", "start_local"]
+__all__ = ["LOOPBACK", "check_reachable", "iter_ray", "ray_session", "start_local"]
 
 LOOPBACK = "127.0.0.1"
 # read by Ray when it is imported, so set before the first import of a local instance:
@@ -47,6 +49,27 @@ def _import_ray() -> Any:
             "--ray: ray is not installed; install it with: pip install 'ltlfleet[ray]'"
         ) from None
     return ray
+
+
+_HOST_PORT = re.compile(r"^(?P<host>[\w.\-]+|\[[0-9A-Fa-f:.]+\]):(?P<port>\d{1,5})$")
+
+
+def check_reachable(address: str, timeout_s: float = 5.0) -> None:
+    """Fail at once, naming ``RAY_ADDRESS``, when a ``host:port`` address does not accept
+    a connection (Ray itself would retry for ever, logging every few seconds). Other
+    forms (``auto``, ``ray://...``) are left to Ray."""
+    m = _HOST_PORT.match(address.strip())
+    if m is None:
+        return
+    host = m["host"].strip("[]")
+    try:
+        socket.create_connection((host, int(m["port"])), timeout=timeout_s).close()
+    except OSError as exc:
+        raise LtlfleetError(
+            f"--ray: cannot reach the Ray cluster at RAY_ADDRESS={address} "
+            f"({exc.strerror or exc}); start it with `ray start --head`, or unset RAY_ADDRESS "
+            "for a local instance"
+        ) from None
 
 
 def start_local(num_cpus: int) -> Any:
@@ -79,6 +102,7 @@ def ray_session(workers: int) -> Iterator[Any]:
     address = os.environ.get("RAY_ADDRESS")
     if address:
         ray = _import_ray()
+        check_reachable(address)
         try:
             ray.init(address=address, **_QUIET)
         except ConnectionError as exc:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import subprocess
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -105,6 +106,24 @@ def test_ray_gives_the_local_records_episode_for_episode(
     assert all(not r["timing"]["worker"].endswith(me) for r in remote)
     assert all(r["timing"]["cpu_s"] > 0 and r["timing"]["wall_s"] > 0 for r in remote)
     assert (tmp_path / "scenarios" / "grid-0000-nominal.yaml").is_file()
+
+
+def test_ray_address_joins_a_running_cluster(ray_instance: Any, local_dir: Path,
+                                             tmp_path: Path) -> None:  # fmt: skip
+    """``RAY_ADDRESS=... ltlfleet eval --ray`` in another process runs on this module's
+    instance (standing in for a cluster started with ``ray start --head``)."""
+    address = ray_instance.get_runtime_context().gcs_address
+    env = {k: v for k, v in os.environ.items() if not k.startswith("RAY_")}
+    env["RAY_ADDRESS"] = address
+    argv = [sys.executable, "-m", "ltlfleet.cli.main", "eval", *BATCH, "--ray",
+            "--families", "grid", "--out", str(tmp_path)]  # fmt: skip
+    done = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert "Traceback" not in done.stderr and "[20" not in done.stderr  # no Ray log lines
+    remote = _records(tmp_path / "episodes.jsonl")
+    local = [r for r in _records(local_dir / "episodes.jsonl") if r["spec"]["family"] == "grid"]
+    assert [without_timing(r) for r in remote] == [without_timing(r) for r in local]
+    assert {r["timing"]["backend"] for r in remote} == {"ray"}
 
 
 def test_resume_skips_done_episodes_and_recovers_a_truncated_line(

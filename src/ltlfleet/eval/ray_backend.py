@@ -72,11 +72,21 @@ def check_reachable(address: str, timeout_s: float = 5.0) -> None:
         ) from None
 
 
+def _set_local_env() -> None:
+    for key, value in _LOCAL_ENV.items():
+        os.environ.setdefault(key, value)
+
+
+def _is_loopback(address: str) -> bool:
+    m = _HOST_PORT.match(address.strip())
+    host = m["host"].strip("[]") if m else ""
+    return host == "localhost" or host == "::1" or host.startswith("127.")
+
+
 def start_local(num_cpus: int) -> Any:
     """Start a local Ray instance on this machine only (see the module docstring)."""
     if "ray" not in sys.modules:
-        for key, value in _LOCAL_ENV.items():
-            os.environ.setdefault(key, value)
+        _set_local_env()
     ray = _import_ray()
     ctx = ray.init(address="local", num_cpus=num_cpus, include_dashboard=False,
                    _node_ip_address=LOOPBACK, object_store_memory=_OBJECT_STORE_BYTES,
@@ -101,6 +111,8 @@ def ray_session(workers: int) -> Iterator[Any]:
         return
     address = os.environ.get("RAY_ADDRESS")
     if address:
+        if _is_loopback(address) and "ray" not in sys.modules:
+            _set_local_env()  # else Ray turns 127.0.0.1 into the machine's network address
         ray = _import_ray()
         check_reachable(address)
         try:

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 from ltlfleet.coordination.conflicts import Conflict, conflict_regions
 from ltlfleet.coordination.messages import LocalTrajectory
@@ -26,7 +27,9 @@ from ltlfleet.coordination.trajectory import path_regions
 from ltlfleet.geometry import MovingDisc, Point
 from ltlfleet.world.regions import Workspace
 
-__all__ = ["crossing_ahead", "person_conflicts", "person_trajectory"]
+__all__ = [
+    "MeetingRule", "crossing_ahead", "meeting_regions", "person_conflicts", "person_trajectory",
+]
 
 
 def person_trajectory(
@@ -55,12 +58,54 @@ def person_trajectory(
                            -math.inf, "plan")
 
 
+@dataclass(frozen=True, slots=True)
+class MeetingRule:
+    """When a person's predicted path *meets* the robot's in space and time.
+
+    The robot is taken to reach the point at arc length s of its trajectory between
+    ``s / speed_mps`` and ``s / speed_mps + slack_s`` seconds from now (it may turn or
+    pause first); the person is extrapolated at its sensed velocity. They meet where
+    the person's disc, at some instant of that window within ``horizon_s``, comes
+    closer than ``reach_m`` (the robot's footprint plus a margin) to the point.
+    """
+
+    speed_mps: float
+    reach_m: float
+    slack_s: float = 1.0
+
+
+def meeting_regions(
+    ws: Workspace, me: LocalTrajectory, person: MovingDisc, rule: MeetingRule, *,
+    step_m: float, horizon_s: float,
+) -> frozenset[str]:
+    """The regions of ``me`` where the person would meet the robot (empty: it would not)."""
+    hits: set[str] = set()
+    speed = max(rule.speed_mps, 1e-6)
+    for k, (x, y) in enumerate(me.points):
+        t0 = k * step_m / speed
+        if t0 > horizon_s:
+            break
+        t1 = min(horizon_s, t0 + rule.slack_s)
+        p = Point(x, y)
+        if _segment_distance(p, person.centre_at(t0), person.centre_at(t1)) < rule.reach_m + person.radius_m:
+            r = ws.region_index_at(p)
+            if r is not None:
+                hits.add(ws.regions[r].name)
+    return frozenset(hits)
+
+
 def person_conflicts(
     ws: Workspace, me: LocalTrajectory, people: Sequence[tuple[str, MovingDisc]], *,
     sensing_radius_m: float, step_m: float, horizon_s: float, closing_mps: float = 0.05,
-    near_m: float = 0.0,
+    near_m: float = 0.0, meeting: MeetingRule | None = None,
 ) -> tuple[Conflict, ...]:
-    """Conflicts of the robot's trajectory ``me`` with the sensed people in its way."""
+    """Conflicts of the robot's trajectory ``me`` with the sensed people in its way.
+
+    Without ``meeting`` the conflict regions are the regions the two paths share; with
+    it, only those where the two would meet in space and time (:func:`meeting_regions`):
+    a person who crosses the robot's way well before or after it gets there, or who
+    walks behind a robot that drives away, is not in its way.
+    """
     hx, hy = me.position
     here = Point(hx, hy)
     out = []
@@ -72,8 +117,11 @@ def person_conflicts(
             continue
         traj = person_trajectory(ws, name, d, here, sensing_radius_m=sensing_radius_m,
                                  step_m=step_m, horizon_s=horizon_s, time_s=me.time_s)
-        common = frozenset() if traj is None else conflict_regions(me, traj)
-        if traj is not None and common:
+        if traj is None:
+            continue
+        common = conflict_regions(me, traj) if meeting is None else meeting_regions(
+            ws, me, d, meeting, step_m=step_m, horizon_s=horizon_s)
+        if common:
             out.append(Conflict(name, common, traj))
     return tuple(sorted(out, key=lambda c: c.other))
 

@@ -50,7 +50,7 @@ from collections.abc import Iterable
 
 from ltlfleet.coordination.messages import LocalTrajectory
 
-AGING_MPS = 0.2
+AGING_MPS = 0.5
 """Metres of potential a robot gains per second spent yielding or holding."""
 
 

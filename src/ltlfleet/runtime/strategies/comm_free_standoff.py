@@ -24,6 +24,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
+from ltlfleet.control.nominal import start_progress
 from ltlfleet.coordination.standoff import gives_way, my_side, off_its_line, refuge_route
 from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import Point
@@ -128,7 +129,14 @@ def _making_way(here: Point, other: SensedDisc) -> bool:
 
 
 def _masked_plan(ctx: AgentContext, obs: Observation, o: int) -> Plan | None:
-    """The plan with the other robot's region masked, if it heads somewhere else."""
+    """The plan with the other robot's region masked, if it heads somewhere else.
+
+    Somewhere else: the plan avoids ``o`` and its next region is not the one the robot
+    was heading for. A plan that keeps the target gets no one out of the way when the
+    other robot wants this robot's region or target rather than passing through ``o``
+    (a robot shuttling between two cells next to the other's goal "replanned around"
+    it every few seconds for two minutes); then the robot backs into its refuge.
+    """
     region = obs.region
     assert region is not None
     if o == region:
@@ -138,7 +146,12 @@ def _masked_plan(ctx: AgentContext, obs: Observation, o: int) -> Plan | None:
                             blocked=frozenset({o}), robot=ctx.name)
     except InfeasibleTaskError:
         return None
-    return plan if o not in plan.prefix + plan.suffix else None
+    if o in plan.prefix + plan.suffix:
+        return None
+    heading = obs.progress.target
+    if heading != o and start_progress(plan, region).target == heading:
+        return None
+    return plan
 
 
 def _safe_route(ctx: AgentContext, obs: Observation, o: int, other: SensedDisc,

@@ -337,7 +337,8 @@ class LocalCommStrategy:
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         progress = start_progress(plan, region)
         cand = self._trajectory(ctx, obs, self._plan_path(ctx, progress), mem, "plan")
-        if mem.waiting and exchange.outranking(ctx, cand, mem.last_sent, received):
+        if mem.waiting and (exchange.outranking(ctx, cand, mem.last_sent, received)
+                            or exchange.people_in_the_way(ctx, obs, cand)):
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         mem = replace(mem, mode="plan", waiting=False)
         return self._follow_plan(ctx, obs, mem, received, progress, plan, ())
@@ -372,11 +373,9 @@ class LocalCommStrategy:
     ) -> Decision[LocalCommMemory]:
         fresh = None if plan is None or obs.region is None else start_progress(plan, obs.region)
         msg = self._trajectory(ctx, obs, path, mem, mode, fresh)
-        # age: time spent yielding or holding since the last accepting state (V_P = 0)
+        # age: time since the last accepting state (V_P = 0), whatever the robot did
         accepting = obs.region is not None and ctx.task.potential(obs.region, obs.buchi) == 0.0
-        waited = 0.0 if accepting else mem.waited_s + (
-            ctx.dt_s if mode != "plan" or cmd == _STOP else 0.0
-        )
+        waited = 0.0 if accepting else mem.waited_s + ctx.dt_s
         mem = replace(mem, last_sent=msg, waited_s=waited)
         out = (Outgoing(CHANNEL, codec.encode(msg)),)
         return Decision(cmd, mem, plan, events, out)

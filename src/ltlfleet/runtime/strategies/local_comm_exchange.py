@@ -24,7 +24,7 @@ from dataclasses import replace
 from typing import Literal
 
 from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts, outranks
-from ltlfleet.coordination.people import person_conflicts
+from ltlfleet.coordination.people import MeetingRule, person_conflicts
 from ltlfleet.coordination.trajectory import clip_to_disc, path_regions
 from ltlfleet.errors import FormatError
 from ltlfleet.geometry import MovingDisc, Point
@@ -101,8 +101,9 @@ def people_in_the_way(ctx: AgentContext, obs: Observation, me: LocalTrajectory) 
     if not people:
         return []
     lc = ctx.local_comm
+    near = ctx.footprint_radius_m + lc.stop_distance_m + lc.safe_radius_m
     return list(person_conflicts(
         ctx.workspace, me, people, sensing_radius_m=ctx.sensing_radius_m,
-        step_m=lc.trajectory_step_m, horizon_s=PERSON_HORIZON_S,
-        near_m=ctx.footprint_radius_m + lc.stop_distance_m + lc.safe_radius_m,
+        step_m=lc.trajectory_step_m, horizon_s=PERSON_HORIZON_S, near_m=near,
+        meeting=MeetingRule(ctx.bounds.v_max_mps, near),
     ))

@@ -9,7 +9,7 @@ import pytest
 
 from ltlfleet.coordination import LocalTrajectory
 from ltlfleet.coordination.motion import detour_point, portal_point, trap_stop
-from ltlfleet.coordination.people import person_conflicts
+from ltlfleet.coordination.people import MeetingRule, meeting_regions, person_conflicts
 from ltlfleet.coordination.standoff import cut_regions, gives_way, my_side, refuge_route
 from ltlfleet.coordination.trajectory import path_regions
 from ltlfleet.dynamics import Command
@@ -149,3 +149,32 @@ def test_people_in_the_way_are_conflicts_people_walking_away_are_not() -> None:
     # a person standing still right in front of the robot is in its way
     still = [("walker", MovingDisc(0.9, 0.5, 0.25))]
     assert person_conflicts(ws, me, still, near_m=0.6, **kw)  # type: ignore[arg-type]
+
+
+def test_a_person_is_in_the_way_only_where_the_paths_meet_in_space_and_time() -> None:
+    """The local-comm meeting rule (docs/coordination.md, People): a walker who crosses
+    the robot's way long after it has passed, or who walks behind a robot driving away,
+    shares regions with its trajectory but does not meet it; a walker coming head-on
+    does, and only the regions near the meeting count. Shared regions (the rule before)
+    made the robot back off from all of them."""
+    ws = grid_workspace(1, 6, 1.0)
+    pts = [Point(0.5 + 0.05 * k, 0.5) for k in range(40)]  # R1 -> R2 -> R3
+    names = tuple(ws.regions[r].name for r in path_regions(ws, pts))
+    me = LocalTrajectory("rosie0", 0.0, 0, tuple((p.x_m, p.y_m) for p in pts), names, 3.0)
+    rule = MeetingRule(speed_mps=0.35, reach_m=0.55)
+    kw = {"step_m": 0.05, "horizon_s": 4.0}
+    old = {"sensing_radius_m": 2.5, "step_m": 0.05, "horizon_s": 4.0}
+    behind = MovingDisc(-0.8, 0.5, 0.25, vx_mps=0.3)  # follows, slower than the robot
+    assert person_conflicts(ws, me, [("w", behind)], **old)  # type: ignore[arg-type]
+    assert meeting_regions(ws, me, behind, rule, **kw) == frozenset()  # type: ignore[arg-type]
+    tall = grid_workspace(3, 6, 1.0)  # the same cells in the bottom row, room above
+    late = MovingDisc(0.6, 2.3, 0.25, vy_mps=-0.4)  # crosses R1 after the robot has left
+    assert person_conflicts(tall, me, [("w", late)], **old)  # type: ignore[arg-type]
+    assert meeting_regions(tall, me, late, rule, **kw) == frozenset()  # type: ignore[arg-type]
+    head_on = MovingDisc(3.5, 0.5, 0.25, vx_mps=-0.5)  # meets it in R2/R3, about 3 s out
+    got = meeting_regions(ws, me, head_on, rule, **kw)  # type: ignore[arg-type]
+    assert got and got <= {"R2", "R3"} and "R1" not in got
+    (c,) = person_conflicts(ws, me, [("w", head_on)], meeting=rule, **old)  # type: ignore[arg-type]
+    assert c.regions == got
+    standing = MovingDisc(1.2, 0.5, 0.25)  # standing on the way: met at once
+    assert meeting_regions(ws, me, standing, rule, **kw)  # type: ignore[arg-type]

@@ -243,3 +243,36 @@ def test_local_comm_yields_to_a_person_in_its_way_and_keeps_patrolling() -> None
     assert res.collisions == 0
     assert st.min_dist_human_m > 0.2 + 0.25
     assert st.suffix_cycles >= 1
+
+
+LONG_TRIP = """
+name: long-trip
+workspace:
+  grid: {rows: 3, cols: 7, cell_m: 1.0}
+  obstacles: [R3, R4, R5, R17, R18, R19]
+robots:
+- name: robot0
+  start: {x_m: 1.5, y_m: 0.5, theta_rad: 2.26}
+  task: '[]<> R7 && []<> R8'
+- name: robot1
+  start: {x_m: 5.5, y_m: 0.5, theta_rad: -2.68}
+  task: '[]<> R9 && []<> R13'
+- name: robot2
+  start: {x_m: 1.5, y_m: 2.5, theta_rad: 2.006}
+  task: '[]<> R8 && []<> R15'
+connectivity: 4
+strategy: local-comm
+seed: 2
+duration_s: 180.0
+"""
+
+
+def test_a_long_trip_is_not_starved_by_short_cycles() -> None:
+    """Eval scenario corridor-0002: robot0 must cross a 3-cell corridor (R10-R12) that
+    robot1's 4 m cycle runs through, to a goal next to robot2's 1 m cycle. Its remaining
+    plan cost is always the largest, so it loses every conflict unless its age (time
+    since its last accepting visit) outweighs that; when only the time spent yielding
+    aged a robot, it completed no cycle in 180 s (docs/coordination.md, step 3)."""
+    res = run_scenario(parse_scenario_text(LONG_TRIP))
+    assert res.collisions == 0 and all(st.trap_entries == 0 for st in res.stats)
+    assert all(st.suffix_cycles >= 1 for st in res.stats), [st.suffix_cycles for st in res.stats]

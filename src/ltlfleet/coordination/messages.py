@@ -35,8 +35,8 @@ class LocalTrajectory:
     branch of Algorithm 1, or holding still; ``seq`` counts the sender's messages;
     ``yields_to`` names robots the sender currently defers to whatever the priority
     rule says (it was blocked by them for too long; see the priority module);
-    ``waited_s`` is how long it has yielded or held since it last reached an accepting
-    state (the priority rule ages waiting robots up).
+    ``waited_s`` is the robot's age, the time since it last reached an accepting state
+    (the priority rule ages robots up until they make task progress).
     """
 
     MESSAGE_TYPE: ClassVar[str] = "ltlfleet.local_trajectory"

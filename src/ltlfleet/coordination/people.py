@@ -87,7 +87,8 @@ def meeting_regions(
             break
         t1 = min(horizon_s, t0 + rule.slack_s)
         p = Point(x, y)
-        if _segment_distance(p, person.centre_at(t0), person.centre_at(t1)) < rule.reach_m + person.radius_m:
+        gap = _segment_distance(p, person.centre_at(t0), person.centre_at(t1))
+        if gap < rule.reach_m + person.radius_m:
             r = ws.region_index_at(p)
             if r is not None:
                 hits.add(ws.regions[r].name)

@@ -3,8 +3,8 @@
 Rule: a robot with a *smaller aged key* ``D - AGING_MPS * waited_s`` has the higher
 priority: D is the remaining cost of the robot's own plan to its next accepting visit
 (:func:`ltlfleet.coordination.progress.remaining_plan_cost_m`, broadcast in
-``potential_m``) and ``waited_s`` the time the robot has spent yielding or holding since
-it last reached an accepting state. Equal keys are broken by robot name
+``potential_m``) and ``waited_s`` the robot's age: the time since it last reached an
+accepting state, whatever it did meanwhile. Equal keys are broken by robot name
 (lexicographically smaller wins); an infinite D (the task is lost) ranks below every
 finite one, and a sensed person (``potential_m = -inf``, :mod:`ltlfleet.coordination.people`)
 above every robot. Ageing is what keeps a robot that keeps losing (same task phase as
@@ -19,14 +19,15 @@ Why nobody waits forever (docs/coordination.md has the long form):
    waiting only ever points down the order, which has no cycles.
 2. The top robot of every group of mutually conflicting robots never yields. It keeps
    its plan, along which D falls by the (positive) cost of every move until it reaches
-   its accepting region -- which is progress on its task -- so its key only falls while
-   it is on top. (The potential V_P does not have this property: the optimal plan may
+   its accepting region -- which is progress on its task -- and it ages as fast as every
+   robot that has not reached acceptance either, so its key falls at least as fast as
+   theirs while it is on top. (The potential V_P does not have this property: the optimal plan may
    head for a farther accepting state, and V_P rises on the way; the counterexample is
    in tests/coordination/test_progress.py.) So each conflict is either left behind (the
    top robot moves on, its local trajectory no longer meets the others') or ends with
    the top robot making task progress.
-3. No robot waits forever: while it yields its key falls at AGING_MPS per second,
-   while a robot that makes progress resets its ``waited_s`` on acceptance and its D
+3. No robot waits forever: until it reaches acceptance its key falls at AGING_MPS per
+   second, while a robot that makes progress resets its age on acceptance and its D
    then jumps to its next lap's length; so a waiting robot's key eventually drops below
    its neighbours' and it becomes the top robot, which (by 2) then makes progress itself.
 4. Yielding robots move away (Algorithm 1) or hold still; the safety stop of a robot
@@ -51,7 +52,7 @@ from collections.abc import Iterable
 from ltlfleet.coordination.messages import LocalTrajectory
 
 AGING_MPS = 0.5
-"""Metres of potential a robot gains per second spent yielding or holding."""
+"""Metres of potential a robot gains per second since its last accepting visit."""
 
 
 def priority_key(potential_m: float, robot: str, waited_s: float = 0.0) -> tuple[float, str]:

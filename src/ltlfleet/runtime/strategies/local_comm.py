@@ -9,9 +9,10 @@ Every tick the robot (section III-A of the paper):
 2. decodes what its neighbours N_i(t) sent (the agent delivers only messages of
    robots it senses) and detects conflicts: common regions of the two trajectories;
 3. orders each conflict with :mod:`ltlfleet.coordination.priority` (smaller remaining
-   plan cost D first, ties by name; both sides compare the messages they exchanged, so
-   they agree), and adds the sensed people in its way (:mod:`ltlfleet.coordination.people`:
-   they outrank every robot). With no higher-priority conflict it keeps its plan.
+   plan cost D less an age term, ties by name; both sides compare the messages they
+   exchanged, so they agree), and adds the sensed people who would meet it on its way
+   (:mod:`ltlfleet.coordination.people`: they outrank every robot). With no
+   higher-priority conflict it keeps its plan.
    Steps 1--3 (what the robot says and hears) are
    :mod:`~ltlfleet.runtime.strategies.local_comm_exchange`; this module chooses the
    priority data it sends (below) and what to do about the conflicts;

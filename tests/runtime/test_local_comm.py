@@ -276,3 +276,36 @@ def test_a_long_trip_is_not_starved_by_short_cycles() -> None:
     res = run_scenario(parse_scenario_text(LONG_TRIP))
     assert res.collisions == 0 and all(st.trap_entries == 0 for st in res.stats)
     assert all(st.suffix_cycles >= 1 for st in res.stats), [st.suffix_cycles for st in res.stats]
+
+
+def test_after_yielding_to_a_walker_who_has_gone_the_route_is_not_kept_blocked() -> None:
+    """A person moves on, so the regions a robot planned around while yielding to one are
+    not kept blocked at the leaf if the person is out of the way of the unblocked plan:
+    a plan kept around them sent robots of the crowd family on long detours long after
+    the walker had gone. (Robot conflicts keep the paper's blocked replan.)"""
+    from ltlfleet.control.nominal import start_progress
+    from ltlfleet.planning import optimal_plan
+    from ltlfleet.runtime.setup import prepare
+    from ltlfleet.runtime.strategies import Observation
+
+    sc = scenario_from_dict({
+        "name": "walker-gone", "workspace": {"grid": {"rows": 3, "cols": 5, "cell_m": 1.0}},
+        "robots": [{"name": "r", "start": {"x_m": 0.5, "y_m": 0.5, "theta_rad": 0.0},
+                    "task": "[]<> R1 && []<> R5"}],
+        "strategy": "local-comm", "duration_s": 10, "dt_s": 0.1, "seed": 0,
+    })
+    ctx = prepare(sc).contexts[0]
+    ws, task = ctx.workspace, ctx.task
+    here = ws.index_of("R1")
+    buchi = task.initial_buchi(here)
+    o_conf = frozenset({ws.index_of("R2"), ws.index_of("R3")})
+    around = optimal_plan(task, here, buchi, gamma=ctx.gamma, blocked=o_conf)
+    assert not o_conf & set(around.prefix)
+    obs = Observation(5.0, Pose(0.5, 0.5, 0.0), lc._STOP, here, buchi,
+                      start_progress(around, here), (), ())
+    for people_only, keeps_detour in ((True, False), (False, True)):
+        mem = lc.LocalCommMemory(mode="local", branch=(), branch_start_s=0.0, pending=around,
+                                 blocked=o_conf, people_only=people_only)
+        plan = lc.LocalCommStrategy().decide(ctx, obs, mem).plan
+        assert plan is not None
+        assert bool(o_conf & set(plan.prefix + plan.suffix)) != keeps_detour

@@ -105,6 +105,7 @@ class LocalCommMemory:
     waited_s: float = 0.0
     via: Point | None = None
     lost: bool = False  # the task was lost (a trap state) last tick: holding still
+    people_only: bool = False  # the branch yields to people only (no robot)
 
 
 def _sensed(obs: Observation) -> tuple[MovingDisc, ...]:
@@ -248,7 +249,8 @@ class LocalCommStrategy:
         )
         rng = np.random.default_rng([ctx.seed, ctx.index, mem.trees])
         res = grow_local_tree(obs.pose, obs.buchi, tree_ctx, rng)
-        mem = replace(mem, trees=mem.trees + 1, yielding_to=mem.yielding_to | others)
+        mem = replace(mem, trees=mem.trees + 1, yielding_to=mem.yielding_to | others,
+                      people_only=all(c.message.potential_m == -math.inf for c in higher))
         if not res.found:
             rj = res.rejected
             why = (f"buchi {rj.empty_buchi}, potential {rj.infinite_potential}, "
@@ -311,6 +313,13 @@ class LocalCommStrategy:
         region = obs.region
         assert region is not None
         plan = mem.pending
+        if mem.people_only:  # a walker moves on: its regions stay open if it is out of the way
+            free = self._replan(ctx, region, obs.buchi, frozenset())
+            cand = None if free is None else self._trajectory(
+                ctx, obs, self._plan_path(ctx, start_progress(free, region)), mem, "plan")
+            if cand is not None and not exchange.people_in_the_way(ctx, obs, cand) \
+                    and not exchange.outranking(ctx, cand, mem.last_sent, received):
+                plan = free
         if plan is None or plan.start != region:
             plan = self._replan(ctx, region, obs.buchi, mem.blocked)
         mem = replace(mem, branch=(), pending=None)

@@ -6,6 +6,7 @@ one of each. Each model is owned by the package that consumes it:
 ``NominalParams`` -> control.nominal, ``MpcParams`` -> control.mpc,
 ``LocalCommParams`` -> control.sampling_tree / coordination, ``MicParams`` and
 ``HumanInputSpec`` -> control.mic / humans, ``ShieldParams`` -> control.shield,
+``CbfParams`` -> control.cbf, ``OrcaParams`` -> control.orca (the baselines),
 ``RuntimeParams`` -> runtime.
 """
 
@@ -17,7 +18,12 @@ from pydantic import Field, model_validator
 
 from ltlfleet.world._strict import StrictModel
 
-Strategy = Literal["nominal", "local-comm", "comm-free"]
+Strategy = Literal["nominal", "local-comm", "comm-free", "orca", "cbf"]
+
+BASELINES: frozenset[str] = frozenset({"orca", "cbf"})
+"""Baseline strategies (docs/baselines.md): they run without the safety shield unless a
+scenario's ``shield`` (or an eval ``+shield`` variant) turns it on, so that the method
+itself is measured. The one place this rule is keyed (eval.spec re-exports it)."""
 
 
 _Frozen = StrictModel  # frozen, extra keys refused, numbers finite and in range
@@ -169,6 +175,96 @@ class ShieldParams(_Frozen):
     )
     min_threat_speed_mps: float = Field(
         0.05, ge=0, description="bodies slower than this are not evaded (only kept off)"
+    )
+
+
+class CbfParams(_Frozen):
+    """The cbf baseline: the nominal command through a discrete-time CBF safety filter.
+
+    docs/baselines-cbf.md gives the formulation. Every barrier is a distance minus a
+    radius; the QP keeps h(x_{k+1}) >= (1 - gamma) h(x_k) for each of them (no deeper,
+    h(x_{k+1}) >= h(x_k), where h < 0).
+    """
+
+    gamma: float = Field(
+        0.2, gt=0, le=1, description="decay per tick where h >= 0: h(x_{k+1}) >= (1 - gamma) h(x_k)"
+    )
+    lookahead_m: float = Field(
+        0.1, gt=0, description="the constrained point lies this far ahead of the axle"
+    )
+    robot_margin_m: float = Field(0.05, ge=0, description="gap kept to other robots' footprints")
+    person_margin_m: float = Field(0.1, ge=0, description="gap kept to people's footprints")
+    obstacle_margin_m: float = Field(
+        0.02, ge=0, description="gap kept between the footprint and static obstacles"
+    )
+    boundary_margin_m: float = Field(
+        0.02, ge=0, description="the centre stays this far inside the workspace bounds"
+    )
+    weight_v: float = Field(1.0, gt=0, description="W on (v - v_nom)^2, 1/(m/s)^2")
+    weight_w: float = Field(0.05, gt=0, description="W on (w - w_nom)^2, 1/(rad/s)^2")
+    robots: bool = Field(True, description="a barrier per sensed robot")
+    people: bool = Field(True, description="a barrier per sensed person")
+    obstacles: bool = Field(True, description="a barrier per static obstacle near the robot")
+    boundary: bool = Field(True, description="a barrier per side of the workspace bounds")
+    obstacle_range_m: float = Field(
+        1.0, gt=0, description="static obstacles within this of the look-ahead point get one"
+    )
+    max_bodies: int = Field(8, ge=1, le=64, description="barrier slots for the nearest bodies")
+    max_obstacles: int = Field(
+        8, ge=1, le=64, description="barrier slots for the nearest static obstacles"
+    )
+    reverse: bool = Field(True, description="the filter may drive backwards (v >= -v_max)")
+    pass_turn_radps: float = Field(
+        0.35, ge=0, description="with a body ahead within pass_gap_m of its barrier, the QP "
+        "aims at w_nom minus this (keep right: breaks head-on deadlocks; 0: off)"
+    )
+    pass_gap_m: float = Field(0.15, ge=0, description="barrier value below which keep-right acts")
+    max_iter: int = Field(4000, ge=10, le=100_000, description="OSQP iteration cap per solve")
+    eps: float = Field(1e-7, gt=0, lt=1e-2, description="OSQP absolute and relative tolerance")
+
+
+class OrcaParams(_Frozen):
+    """The ``orca`` baseline: ORCA velocities (pyrvo) turned into unicycle inputs.
+
+    docs/baselines.md explains every parameter and the unicycle conversion.
+    """
+
+    time_horizon_s: float = Field(
+        2.0, gt=0, description="tau: velocities are collision-free this long w.r.t. other bodies"
+    )
+    time_horizon_obstacles_s: float = Field(
+        1.0, gt=0, description="tau_obst: the same against static obstacles and the boundary"
+    )
+    neighbour_distance_m: float = Field(
+        2.0, gt=0, description="bodies farther than this (centre to centre) are ignored; "
+        "only sensed bodies are ever considered"
+    )
+    max_neighbours: int = Field(10, ge=1, le=100, description="nearest bodies taken into account")
+    radius_margin_m: float = Field(
+        0.05, ge=0, description="added to the robot's footprint radius inside ORCA"
+    )
+    people_margin_m: float = Field(
+        0.05, ge=0, description="added to a person's radius (people do not reciprocate)"
+    )
+    perturbation_mps: float = Field(
+        0.01, ge=0, description="size of the seeded random perturbation of the preferred "
+        "velocity (breaks symmetric head-on cases; 0: none)"
+    )
+    deadlock_speed_mps: float = Field(
+        0.01, ge=0, description="an ORCA velocity slower than this while the preferred one "
+        "is not is a deadlock: solved again with the preferred velocity turned right (0: off)"
+    )
+    heading_gain: float = Field(
+        1.5, gt=0, description="turn-rate gain toward the ORCA velocity's direction, 1/s"
+    )
+    boundary: bool = Field(True, description="the workspace boundary is an ORCA obstacle")
+    clip_to_lines: bool = Field(
+        True, description="forward speed clipped so that the executed velocity keeps the "
+        "ORCA half-planes where some speed along the heading does"
+    )
+    route_guard: bool = Field(
+        True, description="the nominal route guard: no forward speed into a region the "
+        "route does not allow next (off: ORCA may push the robot off its route)"
     )
 
 

@@ -15,18 +15,21 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
-from pydantic import Field, PrivateAttr, ValidationError, field_validator
+from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from ltlfleet.errors import BudgetExceededError, LtlSyntaxError, ScenarioError
-from ltlfleet.geometry import Point
+from ltlfleet.geometry import Point, distance_point_shape
 from ltlfleet.limits import DEFAULT_BUDGETS, Budgets
 from ltlfleet.logic import Formula, parse
 from ltlfleet.world.config import (
+    BASELINES,
+    CbfParams,
     HumanInputSpec,
     LocalCommParams,
     MicParams,
     MpcParams,
     NominalParams,
+    OrcaParams,
     RuntimeParams,
     ShieldParams,
     Strategy,
@@ -46,6 +49,7 @@ from ltlfleet.world.scenario_models import (
     RobotSpec,
     ScriptedMotion,
     ShapeSpec,
+    SocialForceMotion,
     WorkspaceSpec,
     _Frozen,
 )
@@ -66,6 +70,8 @@ class Scenario(_Frozen):
     local_comm: LocalCommParams = Field(default_factory=lambda: LocalCommParams.model_validate({}))
     mic: MicParams = Field(default_factory=lambda: MicParams.model_validate({}))
     shield: ShieldParams = Field(default_factory=lambda: ShieldParams.model_validate({}))
+    cbf: CbfParams = Field(default_factory=lambda: CbfParams.model_validate({}))
+    orca: OrcaParams = Field(default_factory=lambda: OrcaParams.model_validate({}))
     human_inputs: list[HumanInputSpec] = Field(default_factory=list)
     runtime: RuntimeParams = Field(default_factory=lambda: RuntimeParams.model_validate({}))
     gamma: float = Field(10.0, gt=0, description="suffix weight of the plan cost")
@@ -76,6 +82,21 @@ class Scenario(_Frozen):
     budgets: dict[str, int] = Field(
         default_factory=dict, description="resource budgets raised or lowered (docs/limits.md)"
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _baseline_unshielded(cls, data: object) -> object:
+        """A baseline strategy (``BASELINES``) runs unshielded unless ``shield`` says
+        ``enabled`` (docs/baselines.md): the method itself is measured."""
+        name = data.get("strategy") if isinstance(data, Mapping) else None
+        if not isinstance(data, Mapping) or not isinstance(name, str) or name not in BASELINES:
+            return data
+        shield = data.get("shield")
+        if shield is None:
+            return {**data, "shield": {"enabled": False}}
+        if isinstance(shield, Mapping) and "enabled" not in shield:
+            return {**data, "shield": {**shield, "enabled": False}}
+        return data
 
     @field_validator("shield", mode="before")
     @classmethod
@@ -291,7 +312,7 @@ def _people_problems(sc: Scenario, ws: Workspace) -> list[tuple[str, str]]:
         points: list[tuple[str, tuple[float, float]]] = []
         if isinstance(m, ScriptedMotion):
             points = [(f"waypoints[{j}]", w) for j, w in enumerate(m.waypoints)]
-        elif isinstance(m, GoalSeekingMotion):
+        elif isinstance(m, GoalSeekingMotion | SocialForceMotion):
             points = [("start", m.start)] + [(f"goals[{j}]", g) for j, g in enumerate(m.goals)]
         else:
             points = [("start", m.start)]
@@ -299,7 +320,23 @@ def _people_problems(sc: Scenario, ws: Workspace) -> list[tuple[str, str]]:
             if not (b.xmin_m <= x <= b.xmax_m and b.ymin_m <= y <= b.ymax_m):
                 why = f"({x:g}, {y:g}) is outside the workspace"
                 problems.append((f"people[{i}].motion.{key}", why))
+            elif isinstance(m, SocialForceMotion) and (why_not := _clear(x, y, person, ws)):
+                problems.append((f"people[{i}].motion.{key}", why_not))
     return problems
+
+
+def _clear(x: float, y: float, person: PersonSpec, ws: Workspace) -> str | None:
+    """Why a social walker's disc at (x, y) overlaps the boundary or an obstacle, or None:
+    its steps are projected to stay clear, so it must start (and aim) clear."""
+    b, r, p = ws.bounds, person.radius_m, Point(x, y)
+    if not (b.xmin_m + r <= x <= b.xmax_m - r and b.ymin_m + r <= y <= b.ymax_m - r):
+        return (f"({x:g}, {y:g}) is closer than radius_m {r:g} to the workspace boundary; "
+                "move it inward")  # fmt: skip
+    shapes = list(ws.obstacles) + [ws.regions[k].shape for k in sorted(ws.blocked)]
+    if any(distance_point_shape(p, o) <= r for o in shapes):
+        return (f"({x:g}, {y:g}) is within radius_m {r:g} of an obstacle or blocked region; "
+                "move it into free space")  # fmt: skip
+    return None
 
 
 def scenario_from_dict(
@@ -344,6 +381,7 @@ __all__ = [
     "Scenario",
     "ScriptedMotion",
     "ShapeSpec",
+    "SocialForceMotion",
     "WorkspaceSpec",
     "build_workspace",
     "check_sizes",

@@ -9,9 +9,10 @@ Every tick the robot (section III-A of the paper):
 2. decodes what its neighbours N_i(t) sent (the agent delivers only messages of
    robots it senses) and detects conflicts: common regions of the two trajectories;
 3. orders each conflict with :mod:`ltlfleet.coordination.priority` (smaller remaining
-   plan cost D first, ties by name; both sides compare the messages they exchanged, so
-   they agree), and adds the sensed people in its way (:mod:`ltlfleet.coordination.people`:
-   they outrank every robot). With no higher-priority conflict it keeps its plan.
+   plan cost D less an age term, ties by name; both sides compare the messages they
+   exchanged, so they agree), and adds the sensed people who would meet it on its way
+   (:mod:`ltlfleet.coordination.people`: they outrank every robot). With no
+   higher-priority conflict it keeps its plan.
    Steps 1--3 (what the robot says and hears) are
    :mod:`~ltlfleet.runtime.strategies.local_comm_exchange`; this module chooses the
    priority data it sends (below) and what to do about the conflicts;
@@ -105,6 +106,7 @@ class LocalCommMemory:
     waited_s: float = 0.0
     via: Point | None = None
     lost: bool = False  # the task was lost (a trap state) last tick: holding still
+    people_only: bool = False  # the branch yields to people only (no robot)
 
 
 def _sensed(obs: Observation) -> tuple[MovingDisc, ...]:
@@ -248,7 +250,8 @@ class LocalCommStrategy:
         )
         rng = np.random.default_rng([ctx.seed, ctx.index, mem.trees])
         res = grow_local_tree(obs.pose, obs.buchi, tree_ctx, rng)
-        mem = replace(mem, trees=mem.trees + 1, yielding_to=mem.yielding_to | others)
+        mem = replace(mem, trees=mem.trees + 1, yielding_to=mem.yielding_to | others,
+                      people_only=all(c.message.potential_m == -math.inf for c in higher))
         if not res.found:
             rj = res.rejected
             why = (f"buchi {rj.empty_buchi}, potential {rj.infinite_potential}, "
@@ -311,6 +314,13 @@ class LocalCommStrategy:
         region = obs.region
         assert region is not None
         plan = mem.pending
+        if mem.people_only:  # a walker moves on: its regions stay open if it is out of the way
+            free = self._replan(ctx, region, obs.buchi, frozenset())
+            cand = None if free is None else self._trajectory(
+                ctx, obs, self._plan_path(ctx, start_progress(free, region)), mem, "plan")
+            if cand is not None and not exchange.people_in_the_way(ctx, obs, cand) \
+                    and not exchange.outranking(ctx, cand, mem.last_sent, received):
+                plan = free
         if plan is None or plan.start != region:
             plan = self._replan(ctx, region, obs.buchi, mem.blocked)
         mem = replace(mem, branch=(), pending=None)
@@ -338,7 +348,8 @@ class LocalCommStrategy:
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         progress = start_progress(plan, region)
         cand = self._trajectory(ctx, obs, self._plan_path(ctx, progress), mem, "plan")
-        if mem.waiting and exchange.outranking(ctx, cand, mem.last_sent, received):
+        if mem.waiting and (exchange.outranking(ctx, cand, mem.last_sent, received)
+                            or exchange.people_in_the_way(ctx, obs, cand)):
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         mem = replace(mem, mode="plan", waiting=False)
         return self._follow_plan(ctx, obs, mem, received, progress, plan, ())
@@ -373,11 +384,9 @@ class LocalCommStrategy:
     ) -> Decision[LocalCommMemory]:
         fresh = None if plan is None or obs.region is None else start_progress(plan, obs.region)
         msg = self._trajectory(ctx, obs, path, mem, mode, fresh)
-        # age: time spent yielding or holding since the last accepting state (V_P = 0)
+        # age: time since the last accepting state (V_P = 0), whatever the robot did
         accepting = obs.region is not None and ctx.task.potential(obs.region, obs.buchi) == 0.0
-        waited = 0.0 if accepting else mem.waited_s + (
-            ctx.dt_s if mode != "plan" or cmd == _STOP else 0.0
-        )
+        waited = 0.0 if accepting else mem.waited_s + ctx.dt_s
         mem = replace(mem, last_sent=msg, waited_s=waited)
         out = (Outgoing(CHANNEL, codec.encode(msg)),)
         return Decision(cmd, mem, plan, events, out)

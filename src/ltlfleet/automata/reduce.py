@@ -16,7 +16,7 @@ Two reductions follow (Somenzi & Bloem, CAV'00; Etessami, Wilke & Schuller):
 
 from __future__ import annotations
 
-from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, prune_useless
+from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, prune_useless, sccs
 
 #: Above this many (pair x edge x edge) checks per refinement round the
 #: simulation is skipped; the automaton is then already far beyond what the
@@ -83,9 +83,13 @@ def reverse_simulation(aut: Tgba) -> list[int] | None:
 def _refine(edges: tuple[tuple[EdgeT, ...], ...], rel: list[int]) -> list[int]:
     """Largest simulation contained in ``rel`` for the edges given (worklist refinement).
 
-    The worklist is one bit set per state ``q`` of the candidates ``r`` to (re)check,
-    so re-queueing the predecessors of a broken pair is one integer operation per
-    predecessor of ``q``.
+    The row of ``q`` depends only on the rows of its successors, which lie in its own
+    SCC or in SCCs below it. SCCs are therefore refined bottom-up, each to its fixpoint
+    before the next: a row is final once its SCC is done, and a broken pair re-queues
+    only predecessors inside the SCC (most states of a translated automaton are
+    transient, so most pairs are checked once, not again whenever a successor's row
+    shrinks). The worklist is one bit set per state ``q`` of the candidates ``r`` to
+    (re)check, so re-queueing is one integer operation per predecessor of ``q``.
     """
     n = len(edges)
     pred: list[set[int]] = [set() for _ in range(n)]
@@ -94,30 +98,36 @@ def _refine(edges: tuple[tuple[EdgeT, ...], ...], rel: list[int]) -> list[int]:
         for _, _, d in es:
             pred[d].add(q)
             pred_bits[d] |= 1 << q
+    comp = sccs(n, [[d for _, _, d in es] for es in edges])
+    buckets: list[list[int]] = [[] for _ in range(max(comp, default=-1) + 1)]
+    for q in range(n):
+        buckets[comp[q]].append(q)
     pending = [rel[q] & ~(1 << q) for q in range(n)]
     memo: dict[tuple[int, int, int], int] = {}
-    active = [q for q in range(n) if pending[q]]
-    while active:
-        q = active.pop()
-        while pending[q]:
-            bits = pending[q]
-            pending[q] = 0
-            while bits:
-                low = bits & -bits
-                bits ^= low
-                if not rel[q] & low:
-                    continue
-                r = low.bit_length() - 1
-                if _matches(edges[q], r, edges[r], rel, memo):
-                    continue
-                rel[q] &= ~low
-                # pairs whose check used (q, r) must be checked again
-                for q0 in pred[q]:
-                    again = pred_bits[r] & rel[q0] & ~(1 << q0) & ~pending[q0]
-                    if again:
-                        if not pending[q0] and q0 != q:
-                            active.append(q0)
-                        pending[q0] |= again
+    for c, members in enumerate(buckets):  # successors' SCCs have smaller indices
+        active = [q for q in members if pending[q]]
+        while active:
+            q = active.pop()
+            while pending[q]:
+                bits = pending[q]
+                pending[q] = 0
+                while bits:
+                    low = bits & -bits
+                    bits ^= low
+                    if not rel[q] & low:
+                        continue
+                    r = low.bit_length() - 1
+                    if _matches(edges[q], r, edges[r], rel, memo):
+                        continue
+                    rel[q] &= ~low
+                    # pairs whose check used (q, r) must be checked again; predecessors
+                    # in SCCs above are still unchecked (their whole row is pending)
+                    for q0 in pred[q]:
+                        again = pred_bits[r] & rel[q0] & ~(1 << q0) & ~pending[q0]
+                        if again and comp[q0] == c:
+                            if not pending[q0] and q0 != q:
+                                active.append(q0)
+                            pending[q0] |= again
     return rel
 
 
@@ -210,17 +220,28 @@ def _prune_brothers(es: tuple[EdgeT, ...], rel: list[int], all_sets: int) -> tup
 
 def reduce_simulation(aut: Tgba, rounds: int = 4, *, reverse: bool = True) -> Tgba:
     """Alternate direct-simulation quotients (with little brothers) and reverse-simulation
-    quotients until the automaton stops shrinking."""
-    for _ in range(rounds):
-        before = (aut.num_states, sum(len(es) for es in aut.edges))
-        rel = simulation(aut)
+    quotients until one of them changes nothing.
+
+    A quotient by the largest simulation of its own kind leaves nothing for that kind
+    to merge (the largest simulation of the quotient is the one it inherits; pruned
+    little brothers are matched by their big brothers), so a kind is computed again
+    only after the other kind has changed the automaton: without ``reverse``, one
+    forward quotient is the fixpoint.
+    """
+    kinds = (True, False) if reverse else (True,)
+    still = 0  # consecutive quotients that changed nothing
+    step = 0
+    while still < len(kinds) and step < 2 * rounds:
+        forward = kinds[step % len(kinds)]
+        step += 1
+        rel = simulation(aut) if forward else reverse_simulation(aut)
         if rel is None:
             return aut
-        aut = quotient(aut, rel)
-        back = reverse_simulation(aut) if reverse else None
-        if back is not None:
-            aut = quotient(aut, back, brothers=False)
-        after = (aut.num_states, sum(len(es) for es in aut.edges))
-        if after == before:
-            break
+        before = _size(aut)
+        aut = quotient(aut, rel, brothers=forward)
+        still = still + 1 if _size(aut) == before else 1
     return aut
+
+
+def _size(aut: Tgba) -> tuple[int, int]:
+    return aut.num_states, sum(len(es) for es in aut.edges)

@@ -201,11 +201,16 @@ def simplify_terms(terms: list[Term]) -> list[Term]:
     for letters, p, n in terms:
         g = groups.setdefault(n, {})
         g[p] = g.get(p, 0) | letters
-    keys = list(groups)
+    # a proper subset is shorter: scan only the keys before the first of n2's length
+    keys = sorted(groups, key=len)
+    shorter = [0] * len(keys)
+    for i in range(1, len(keys)):
+        same = len(keys[i]) == len(keys[i - 1])
+        shorter[i] = shorter[i - 1] if same else i
     out: list[Term] = []
-    for n2 in keys:
+    for i, n2 in enumerate(keys):
         g2 = groups[n2]
-        below = [groups[n1] for n1 in keys if n1 is not n2 and n1 <= n2]
+        below = [groups[n1] for n1 in keys[: shorter[i]] if n1 <= n2]
         for p2, l2 in g2.items():
             cover = 0
             for g1 in (g2, *below):

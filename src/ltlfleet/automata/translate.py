@@ -145,11 +145,39 @@ def _reduced_tgbas(
     if blocks is not None:
         raw = [compress(t, blocks) for t in raw]
     out: list[Tgba] = []
-    for t in raw:
-        reduced = reduce_simulation(prune_useless(t), reverse=TGBA_REVERSE)
+    for reduced in _reduce_within_budget([prune_useless(t) for t in raw], reverse=TGBA_REVERSE):
         if all(reduced != o for o in out):
             out.append(reduced)
     return out, blocks
+
+
+#: Simulation work (edges squared, summed over candidates) one stage of a translation
+#: spends on its candidates after the smallest: at least this much, and at least
+#: ``CANDIDATE_WORK_FACTOR`` times the smallest candidate's work. Every formula of
+#: bench.ltl needs under 0.2 million to reach its smallest automaton; random formulas
+#: of size 26-30 have candidates of thousands of edges whose reduction (seconds each)
+#: was most of the translator's time, and almost never the smallest result.
+CANDIDATE_WORK = 2_000_000
+CANDIDATE_WORK_FACTOR = 4
+
+
+def _reduce_within_budget(candidates: list[Tgba], *, reverse: bool = True) -> list[Tgba]:
+    """Simulation-reduced candidates, smallest first, while the stage's work budget lasts.
+
+    The smallest candidate (by states, then edges) is always reduced; a later one is
+    skipped when its work would exceed what is left of the budget.
+    """
+    out: list[Tgba] = []
+    budget = spent = 0
+    for c in sorted(candidates, key=_size):
+        work = _size(c)[1] ** 2
+        if not out:
+            budget = max(CANDIDATE_WORK, CANDIDATE_WORK_FACTOR * work)
+        elif spent + work > budget:
+            continue
+        spent += work if out else 0
+        out.append(reduce_simulation(c, reverse=reverse))
+    return out
 
 
 def _variants(g: Formula, ab: Alphabet) -> list[Tgba]:
@@ -286,7 +314,7 @@ def _translate(f: Formula, ab: Alphabet, *, simplify: bool) -> Buchi:
             if extra < FINALISTS and all(c != o for o in finalists):
                 finalists.append(c)
                 extra += 1
-    ba = min((reduce_simulation(c) for c in finalists), key=_size)
+    ba = min(_reduce_within_budget(finalists), key=_size)
     if blocks is not None:
         ba = _unpacked(ba, blocks)
     return to_buchi(ba, ab.atoms, name=str(f) if _has_printer() else "", space=ab.space)

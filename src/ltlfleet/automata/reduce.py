@@ -245,3 +245,63 @@ def reduce_simulation(aut: Tgba, rounds: int = 4, *, reverse: bool = True) -> Tg
 
 def _size(aut: Tgba) -> tuple[int, int]:
     return aut.num_states, sum(len(es) for es in aut.edges)
+
+
+def merge_initial(aut: Tgba) -> Tgba:
+    """Merge the initial state into another state, for a prefix-independent language.
+
+    Call it only when ``a·w`` is accepted iff ``w`` is, for every letter ``a`` (a
+    formula both eventual and universal, such as ``(G F a | F G b) & ...``). Then a
+    state-based ``aut`` whose initial state ``q0`` has no incoming edge loses ``q0``: a
+    state ``s`` takes over its edges and becomes initial, provided every edge of ``q0``
+    that ``s`` does not already have leads to a state from which ``s`` is unreachable.
+    A run of the result takes at most one such new edge (it never comes back to ``s``):
+    if it takes none it is a run from ``s``, whose words satisfy the formula (``s`` is
+    reachable, and the language is prefix-independent); if it takes one at position
+    ``k``, it is a run from ``q0`` from ``k`` on, so the word's suffix, hence the word,
+    satisfies the formula. Every run from ``q0`` is one from ``s``, so nothing is lost.
+    """
+    q0 = aut.initial
+    n = aut.num_states
+    if not aut.state_based or n < 2 or any(d == q0 for es in aut.edges for _, _, d in es):
+        return aut
+    preds: list[list[int]] = [[] for _ in range(n)]
+    for p, es in enumerate(aut.edges):
+        for _, _, d in es:
+            preds[d].append(p)
+    best: tuple[int, int, list[tuple[int, int]]] | None = None
+    for s in range(n):
+        if s == q0:
+            continue
+        reaches_s = _backward_reach(preds, s)
+        own: dict[int, int] = {}
+        for lt, _, d in aut.edges[s]:
+            own[d] = own.get(d, 0) | lt
+        extra = [(lt & ~own.get(d, 0), d) for lt, _, d in aut.edges[q0]]
+        extra = [(lt, d) for lt, d in extra if lt]
+        if all(not reaches_s >> d & 1 for _, d in extra) and (best is None or len(extra) < best[0]):
+            best = (len(extra), s, extra)
+    if best is None:
+        return aut
+    _, s, extra = best
+    mark = 1 if s in aut.accepting else 0
+    edges = [list(es) for es in aut.edges]
+    edges[s] = list(merge_parallel([*edges[s], *((lt, mark, d) for lt, d in extra)]))
+    edges[q0] = []
+    merged = Tgba(
+        aut.num_atoms, aut.num_sets, s, tuple(tuple(es) for es in edges), True, aut.accepting - {q0}
+    )
+    return prune_useless(merged)
+
+
+def _backward_reach(preds: list[list[int]], target: int) -> int:
+    """Bit set of the states from which ``target`` is reachable (``target`` included)."""
+    seen = 1 << target
+    stack = [target]
+    while stack:
+        q = stack.pop()
+        for p in preds[q]:
+            if not seen >> p & 1:
+                seen |= 1 << p
+                stack.append(p)
+    return seen

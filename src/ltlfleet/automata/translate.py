@@ -31,12 +31,12 @@ from ltlfleet.automata.degeneralize import degeneralize, has_levels
 from ltlfleet.automata.fairness import gf_conjunction
 from ltlfleet.automata.letters import LetterSpace, exclusive_letters
 from ltlfleet.automata.normal import fold_weak_untils, mk_and, mk_or, nnf
-from ltlfleet.automata.reduce import reduce_simulation
+from ltlfleet.automata.reduce import merge_initial, reduce_simulation
 from ltlfleet.automata.tableau import Builder, build_tgba
 from ltlfleet.automata.tgba import Tgba, compress, letter_blocks, prune_useless, unpack
 from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
 from ltlfleet.logic.formula import FALSE, TRUE, Formula, Op
-from ltlfleet.logic.implication import is_universal
+from ltlfleet.logic.implication import is_eventual, is_universal
 
 #: Disjunctive states are tried only below this many per-term states (time bound).
 OR_STATES_LIMIT = 128
@@ -315,9 +315,17 @@ def _translate(f: Formula, ab: Alphabet, *, simplify: bool) -> Buchi:
                 finalists.append(c)
                 extra += 1
     ba = min(_reduce_within_budget(finalists), key=_size)
+    if _prefix_independent(f):
+        ba = merge_initial(ba)
     if blocks is not None:
         ba = _unpacked(ba, blocks)
     return to_buchi(ba, ab.atoms, name=str(f) if _has_printer() else "", space=ab.space)
+
+
+def _prefix_independent(f: Formula) -> bool:
+    """Whether ``f`` is both eventual and universal: ``a·w |= f`` iff ``w |= f``."""
+    g = nnf(f)
+    return is_eventual(g) and is_universal(g)
 
 
 def _size(aut: Tgba) -> tuple[int, int]:

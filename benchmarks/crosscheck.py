@@ -8,7 +8,8 @@ counterexample is minimised and printed (add it to tests/automata/test_crosschec
 Prints progress every 500 formulas and a summary; ``--max-seconds`` stops early (the
 summary says how many were checked).
 
-    python benchmarks/crosscheck.py [--count 20000] [--seed 1] [--words 10] [--json PATH]
+    python benchmarks/crosscheck.py [--count 20000] [--seed 1] [--words 10]
+        [--max-seconds S] [--json PATH] [--progress N]
 """
 
 from __future__ import annotations
@@ -31,6 +32,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--words", type=int, default=10)
     ap.add_argument("--max-seconds", type=float, default=0.0, help="stop after this long")
     ap.add_argument("--json", type=Path, help="write the summary as JSON here")
+    ap.add_argument(
+        "--progress", type=int, default=500, help="print (and write --json) every N formulas"
+    )
     args = ap.parse_args(argv)
     start = time.perf_counter()
     failures: list[dict[str, str]] = []
@@ -48,14 +52,34 @@ def main(argv: list[str] | None = None) -> int:
             reason = again.reason if again else found.reason
             failures.append({"formula": str(f), "minimised": str(small), "reason": reason})
             print(f"COUNTEREXAMPLE #{i}: {small}  ({reason})", flush=True)
-        if checked % 500 == 0:
+        if checked % args.progress == 0:
             elapsed = time.perf_counter() - start
             print(
                 f"{checked} checked, {len(failures)} counterexamples, {elapsed:.0f} s", flush=True
             )
+            _write(args, checked, failures, elapsed, slowest)
         if args.max_seconds and time.perf_counter() - start > args.max_seconds:
             break
     elapsed = time.perf_counter() - start
+    print(
+        f"checked {checked} of {args.count} formulas (seed {args.seed}): "
+        f"{len(failures)} counterexamples, {elapsed:.0f} s, slowest {slowest[0]:.1f} s"
+    )
+    _write(args, checked, failures, elapsed, slowest)
+    return 1 if failures else 0
+
+
+def _write(
+    args: argparse.Namespace,
+    checked: int,
+    failures: list[dict[str, str]],
+    elapsed: float,
+    slowest: tuple[float, str],
+) -> None:
+    """The summary so far as JSON (written at every progress line, so a stopped run
+    still leaves its figures)."""
+    if not args.json:
+        return
     summary = {
         "seed": args.seed,
         "requested": args.count,
@@ -64,16 +88,11 @@ def main(argv: list[str] | None = None) -> int:
         "counterexamples": len(failures),
         "failures": failures,
         "seconds": round(elapsed, 1),
+        "cpu_seconds": round(time.process_time(), 1),
         "slowest_s": round(slowest[0], 2),
         "slowest_formula": slowest[1],
     }
-    print(
-        f"checked {checked} of {args.count} formulas (seed {args.seed}): "
-        f"{len(failures)} counterexamples, {elapsed:.0f} s, slowest {slowest[0]:.1f} s"
-    )
-    if args.json:
-        args.json.write_text(json.dumps(summary, indent=2) + "\n")
-    return 1 if failures else 0
+    args.json.write_text(json.dumps(summary, indent=2) + "\n")
 
 
 if __name__ == "__main__":

@@ -194,3 +194,50 @@ def test_single_cube_shortcut() -> None:
     assert sp.to_cubes(sp.atom(0) & sp.natom(2)) == ((1, 4),)
     assert sp.to_cubes(sp.full) == ((0, 0),)
     assert sp.to_cubes(0) == ()
+
+
+def _largest_simulation_naive(aut: Tgba) -> list[int]:
+    """Direct simulation by plain fixpoint iteration, letter by letter (for the test)."""
+    n = aut.num_states
+    letters = range(SPACE.full.bit_length())
+    acc = aut.accepting if aut.state_based else frozenset()
+    rel = {(q, r) for q in range(n) for r in range(n) if q not in acc or r in acc}
+
+    def ok(q: int, r: int) -> bool:
+        return all(
+            any(l2 >> a & 1 and m & ~m2 == 0 and (d, d2) in rel for l2, m2, d2 in aut.edges[r])
+            for lt, m, d in aut.edges[q]
+            for a in letters
+            if lt >> a & 1
+        )
+
+    while True:
+        keep = {(q, r) for q, r in rel if ok(q, r)}
+        if keep == rel:
+            break
+        rel = keep
+    return [sum(1 << r for r in range(n) if (q, r) in rel) for q in range(n)]
+
+
+@st.composite
+def larger_tgbas(draw: st.DrawFn) -> Tgba:
+    n = draw(st.integers(2, 8))
+    k = draw(st.integers(0, 2))
+    edges = tuple(
+        tuple(
+            (
+                draw(st.integers(1, SPACE.full)),
+                draw(st.integers(0, (1 << k) - 1)),
+                draw(st.integers(0, n - 1)),
+            )
+            for _ in range(draw(st.integers(0, 3)))
+        )
+        for _ in range(n)
+    )
+    return Tgba(N_ATOMS, k, 0, edges)
+
+
+@settings(max_examples=200, deadline=None)
+@given(larger_tgbas())
+def test_scc_ordered_refinement_finds_the_largest_simulation(aut: Tgba) -> None:
+    assert simulation(aut) == _largest_simulation_naive(aut)

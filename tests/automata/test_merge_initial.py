@@ -16,7 +16,7 @@ from ltlfleet.automata.letters import LetterSpace
 from ltlfleet.automata.reduce import merge_initial
 from ltlfleet.automata.tgba import Tgba
 from ltlfleet.automata.translate import to_buchi
-from ltlfleet.logic import And, F, G, Not, Or, parse
+from ltlfleet.logic import And, F, Formula, G, Not, Or, parse
 from support.crosscheck import check, random_formula
 from support.lasso import accepts
 
@@ -71,7 +71,7 @@ def test_merge_into_a_state_with_the_same_edges() -> None:
     assert _accepts(merged, [NOT_A, NOT_A], [A])
 
 
-def _prefix_independent(rng: random.Random, atoms: list[str]) -> object:
+def _prefix_independent(rng: random.Random, atoms: list[str]) -> Formula:
     parts = []
     for _ in range(rng.randint(2, 4)):
         inner = random_formula(rng, atoms, rng.randint(1, 5))
@@ -87,7 +87,7 @@ def test_random_prefix_independent_formulas_cross_check() -> None:
     failures = []
     for i in range(60):
         f = _prefix_independent(rng, ["p0", "p1", "p2"])
-        found = check(f, words=8, seed=i)  # type: ignore[arg-type]
+        found = check(f, words=8, seed=i)
         if found is not None:
             failures.append(f"{f}: {found.reason}")
     assert not failures, failures

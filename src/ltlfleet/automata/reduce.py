@@ -16,7 +16,7 @@ Two reductions follow (Somenzi & Bloem, CAV'00; Etessami, Wilke & Schuller):
 
 from __future__ import annotations
 
-from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, prune_useless
+from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, prune_useless, sccs
 
 #: Above this many (pair x edge x edge) checks per refinement round the
 #: simulation is skipped; the automaton is then already far beyond what the
@@ -83,9 +83,13 @@ def reverse_simulation(aut: Tgba) -> list[int] | None:
 def _refine(edges: tuple[tuple[EdgeT, ...], ...], rel: list[int]) -> list[int]:
     """Largest simulation contained in ``rel`` for the edges given (worklist refinement).
 
-    The worklist is one bit set per state ``q`` of the candidates ``r`` to (re)check,
-    so re-queueing the predecessors of a broken pair is one integer operation per
-    predecessor of ``q``.
+    The row of ``q`` depends only on the rows of its successors, which lie in its own
+    SCC or in SCCs below it. SCCs are therefore refined bottom-up, each to its fixpoint
+    before the next: a row is final once its SCC is done, and a broken pair re-queues
+    only predecessors inside the SCC (most states of a translated automaton are
+    transient, so most pairs are checked once, not again whenever a successor's row
+    shrinks). The worklist is one bit set per state ``q`` of the candidates ``r`` to
+    (re)check, so re-queueing is one integer operation per predecessor of ``q``.
     """
     n = len(edges)
     pred: list[set[int]] = [set() for _ in range(n)]
@@ -94,30 +98,36 @@ def _refine(edges: tuple[tuple[EdgeT, ...], ...], rel: list[int]) -> list[int]:
         for _, _, d in es:
             pred[d].add(q)
             pred_bits[d] |= 1 << q
+    comp = sccs(n, [[d for _, _, d in es] for es in edges])
+    buckets: list[list[int]] = [[] for _ in range(max(comp, default=-1) + 1)]
+    for q in range(n):
+        buckets[comp[q]].append(q)
     pending = [rel[q] & ~(1 << q) for q in range(n)]
     memo: dict[tuple[int, int, int], int] = {}
-    active = [q for q in range(n) if pending[q]]
-    while active:
-        q = active.pop()
-        while pending[q]:
-            bits = pending[q]
-            pending[q] = 0
-            while bits:
-                low = bits & -bits
-                bits ^= low
-                if not rel[q] & low:
-                    continue
-                r = low.bit_length() - 1
-                if _matches(edges[q], r, edges[r], rel, memo):
-                    continue
-                rel[q] &= ~low
-                # pairs whose check used (q, r) must be checked again
-                for q0 in pred[q]:
-                    again = pred_bits[r] & rel[q0] & ~(1 << q0) & ~pending[q0]
-                    if again:
-                        if not pending[q0] and q0 != q:
-                            active.append(q0)
-                        pending[q0] |= again
+    for c, members in enumerate(buckets):  # successors' SCCs have smaller indices
+        active = [q for q in members if pending[q]]
+        while active:
+            q = active.pop()
+            while pending[q]:
+                bits = pending[q]
+                pending[q] = 0
+                while bits:
+                    low = bits & -bits
+                    bits ^= low
+                    if not rel[q] & low:
+                        continue
+                    r = low.bit_length() - 1
+                    if _matches(edges[q], r, edges[r], rel, memo):
+                        continue
+                    rel[q] &= ~low
+                    # pairs whose check used (q, r) must be checked again; predecessors
+                    # in SCCs above are still unchecked (their whole row is pending)
+                    for q0 in pred[q]:
+                        again = pred_bits[r] & rel[q0] & ~(1 << q0) & ~pending[q0]
+                        if again and comp[q0] == c:
+                            if not pending[q0] and q0 != q:
+                                active.append(q0)
+                            pending[q0] |= again
     return rel
 
 
@@ -210,17 +220,88 @@ def _prune_brothers(es: tuple[EdgeT, ...], rel: list[int], all_sets: int) -> tup
 
 def reduce_simulation(aut: Tgba, rounds: int = 4, *, reverse: bool = True) -> Tgba:
     """Alternate direct-simulation quotients (with little brothers) and reverse-simulation
-    quotients until the automaton stops shrinking."""
-    for _ in range(rounds):
-        before = (aut.num_states, sum(len(es) for es in aut.edges))
-        rel = simulation(aut)
+    quotients until one of them changes nothing.
+
+    A quotient by the largest simulation of its own kind leaves nothing for that kind
+    to merge (the largest simulation of the quotient is the one it inherits; pruned
+    little brothers are matched by their big brothers), so a kind is computed again
+    only after the other kind has changed the automaton: without ``reverse``, one
+    forward quotient is the fixpoint.
+    """
+    kinds = (True, False) if reverse else (True,)
+    still = 0  # consecutive quotients that changed nothing
+    step = 0
+    while still < len(kinds) and step < 2 * rounds:
+        forward = kinds[step % len(kinds)]
+        step += 1
+        rel = simulation(aut) if forward else reverse_simulation(aut)
         if rel is None:
             return aut
-        aut = quotient(aut, rel)
-        back = reverse_simulation(aut) if reverse else None
-        if back is not None:
-            aut = quotient(aut, back, brothers=False)
-        after = (aut.num_states, sum(len(es) for es in aut.edges))
-        if after == before:
-            break
+        before = _size(aut)
+        aut = quotient(aut, rel, brothers=forward)
+        still = still + 1 if _size(aut) == before else 1
     return aut
+
+
+def _size(aut: Tgba) -> tuple[int, int]:
+    return aut.num_states, sum(len(es) for es in aut.edges)
+
+
+def merge_initial(aut: Tgba) -> Tgba:
+    """Merge the initial state into another state, for a prefix-independent language.
+
+    Call it only when ``a·w`` is accepted iff ``w`` is, for every letter ``a`` (a
+    formula both eventual and universal, such as ``(G F a | F G b) & ...``). Then a
+    state-based ``aut`` whose initial state ``q0`` has no incoming edge loses ``q0``: a
+    state ``s`` takes over its edges and becomes initial, provided every edge of ``q0``
+    that ``s`` does not already have leads to a state from which ``s`` is unreachable.
+    A run of the result takes at most one such new edge (it never comes back to ``s``):
+    if it takes none it is a run from ``s``, whose words satisfy the formula (``s`` is
+    reachable, and the language is prefix-independent); if it takes one at position
+    ``k``, it is a run from ``q0`` from ``k`` on, so the word's suffix, hence the word,
+    satisfies the formula. Every run from ``q0`` is one from ``s``, so nothing is lost.
+    """
+    q0 = aut.initial
+    n = aut.num_states
+    if not aut.state_based or n < 2 or any(d == q0 for es in aut.edges for _, _, d in es):
+        return aut
+    preds: list[list[int]] = [[] for _ in range(n)]
+    for p, es in enumerate(aut.edges):
+        for _, _, d in es:
+            preds[d].append(p)
+    best: tuple[int, int, list[tuple[int, int]]] | None = None
+    for s in range(n):
+        if s == q0:
+            continue
+        reaches_s = _backward_reach(preds, s)
+        own: dict[int, int] = {}
+        for lt, _, d in aut.edges[s]:
+            own[d] = own.get(d, 0) | lt
+        extra = [(lt & ~own.get(d, 0), d) for lt, _, d in aut.edges[q0]]
+        extra = [(lt, d) for lt, d in extra if lt]
+        if all(not reaches_s >> d & 1 for _, d in extra) and (best is None or len(extra) < best[0]):
+            best = (len(extra), s, extra)
+    if best is None:
+        return aut
+    _, s, extra = best
+    mark = 1 if s in aut.accepting else 0
+    edges = [list(es) for es in aut.edges]
+    edges[s] = list(merge_parallel([*edges[s], *((lt, mark, d) for lt, d in extra)]))
+    edges[q0] = []
+    merged = Tgba(
+        aut.num_atoms, aut.num_sets, s, tuple(tuple(es) for es in edges), True, aut.accepting - {q0}
+    )
+    return prune_useless(merged)
+
+
+def _backward_reach(preds: list[list[int]], target: int) -> int:
+    """Bit set of the states from which ``target`` is reachable (``target`` included)."""
+    seen = 1 << target
+    stack = [target]
+    while stack:
+        q = stack.pop()
+        for p in preds[q]:
+            if not seen >> p & 1:
+                seen |= 1 << p
+                stack.append(p)
+    return seen

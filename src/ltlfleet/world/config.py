@@ -181,8 +181,8 @@ class ShieldParams(_Frozen):
 class CbfParams(_Frozen):
     """The cbf baseline: the nominal command through a discrete-time CBF safety filter.
 
-    docs/baselines-cbf.md gives the formulation. Every barrier is a distance minus a
-    radius; the QP keeps h(x_{k+1}) >= (1 - gamma) h(x_k) for each of them (no deeper,
+    docs/baselines.md (section cbf) gives the formulation. Every barrier is a distance
+    minus a radius; the QP keeps h(x_{k+1}) >= (1 - gamma) h(x_k) for each of them (no deeper,
     h(x_{k+1}) >= h(x_k), where h < 0).
     """
 

@@ -1,4 +1,4 @@
-"""The discrete-time CBF safety filter of the ``cbf`` baseline (docs/baselines-cbf.md).
+"""The discrete-time CBF safety filter of the ``cbf`` baseline (docs/baselines.md).
 
 :mod:`~ltlfleet.control.cbf.barriers` builds the affine barrier rows (pure numpy);
 :mod:`~ltlfleet.control.cbf.qp` solves the QP with OSQP (imported lazily, extra

@@ -45,7 +45,7 @@ Registries (name -> ``"module:attribute"``, imported lazily so that e.g. CasADi 
 only loaded when the MPC is used):
 
 * :data:`STRATEGIES` -- ``"nominal"``, ``"local-comm"``, ``"comm-free"`` and the
-  baselines ``"orca"`` and ``"cbf"`` (docs/baselines.md, docs/baselines-cbf.md); each module
+  baselines ``"orca"`` and ``"cbf"`` (docs/baselines.md); each module
   defines ``make(ctx) -> Strategy``. Add one with a one-line edit.
 * :data:`WRAPPERS` -- ``"mic"``: ``wrap(inner: Strategy, ctx) -> Strategy``, applied
   by the runner to every robot that a ``human_inputs`` entry names.

@@ -10,7 +10,7 @@ command ``u_nom`` then goes through the QP of :mod:`ltlfleet.control.cbf`:
 and person (predicted at its sensed velocity), the static
 obstacles near the robot, the four sides of the workspace bounds, and the input bounds
 (|v| <= v_max, or v >= 0 without ``reverse``; the speeds the acceleration bound allows
-this tick; |w| <= w_max). docs/baselines-cbf.md has the formulation and its limits.
+this tick; |w| <= w_max). docs/baselines.md has the formulation and its limits.
 
 Keep right: while a sensed body ahead is within ``pass_gap_m`` of its barrier, the
 QP's target is (v_max, w_nom - ``pass_turn_radps``) instead of u_nom, so two robots

@@ -8,7 +8,9 @@ once all were written, so a failure leaves no half-written report behind.
 
 from __future__ import annotations
 
+import gzip
 import os
+import zlib
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -48,11 +50,13 @@ def records_path(path: Path) -> Path:
 
 
 def read_records(path: Path) -> list[dict[str, Any]]:
-    """The records of ``path``: an ``episodes.jsonl`` file or a batch directory holding one."""
+    """The records of ``path``: an ``episodes.jsonl`` file (gzip-compressed if its name ends
+    in ``.gz``, as the records behind docs/evaluation.md are kept) or a batch directory."""
     path = records_path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
+        raw = path.read_bytes()
+        text = (gzip.decompress(raw) if path.suffix == ".gz" else raw).decode("utf-8")
+    except (OSError, EOFError, zlib.error, UnicodeDecodeError) as exc:
         why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
         raise FormatError(f"--records {path}: cannot read it ({why}); give the "
                           "episodes.jsonl of an ltlfleet eval batch") from None  # fmt: skip

@@ -41,14 +41,15 @@ def _wait(pred: Callable[[], bool], timeout_s: float = 5.0) -> bool:
     return pred()
 
 
-def _collect(sub: Subscription, n: int) -> list[Sample]:
+def _collect(sub: Subscription, n: int, skip: bytes | None = None) -> list[Sample]:
+    """The first ``n`` samples ``sub`` receives, leaving out payloads equal to ``skip``."""
     got: list[Sample] = []
 
     def enough() -> bool:
-        got.extend(sub.drain())
+        got.extend(s for s in sub.drain() if skip is None or bytes(s.payload) != skip)
         return len(got) >= n
 
-    assert _wait(enough)
+    assert _wait(enough, timeout_s=20.0)
     return got
 
 
@@ -98,21 +99,28 @@ def test_roundtrip_and_wildcards(pair: tuple[ZenohBus, ZenohBus]) -> None:
     assert isinstance(server, Bus) and isinstance(server, LivelinessBus)
     poses = client.subscribe("fleet/robot/*/pose")
     deep = client.subscribe("fleet/**")
-    # wait until the subscription has propagated to the server side
-    def probe() -> bool:
-        server.publish("fleet/probe", b"p")
-        return bool(deep.drain())
+    # wait until both subscriptions have propagated to the server side, through the
+    # very publishers the test uses (declared on first publish), so that a slow start
+    # on a loaded machine is not mistaken for a lost sample
+    heard: set[str] = set()
 
-    assert _wait(probe)
+    def probe() -> bool:
+        for r in range(3):
+            server.publish(f"fleet/robot/r{r}/pose", b"p")
+        heard.update(s.topic for s in poses.drain())
+        return len(heard) == 3 and bool(deep.drain())
+
+    assert _wait(probe, timeout_s=20.0)
     time.sleep(0.05)
+    poses.drain()
     deep.drain()
     for i in range(20):
         server.publish(f"fleet/robot/r{i % 3}/pose", codec.encode(_Ping(i)))
     server.publish("fleet/robot/r1/cmd", b"c")
-    got = _collect(poses, 20)
+    got = _collect(poses, 20, skip=b"p")  # a probe may still be in flight
     assert [codec.decode_as(s.payload, _Ping).n for s in got] == list(range(20))
     assert got[1].topic == "fleet/robot/r1/pose"
-    seen = _collect(deep, 21)
+    seen = _collect(deep, 21, skip=b"p")
     assert seen[-1].topic == "fleet/robot/r1/cmd"
     poses.close()
     server.publish("fleet/robot/r0/pose", b"late")

@@ -15,7 +15,7 @@ import json
 from typing import Any
 
 from ltlfleet.eval.generators import generate
-from ltlfleet.eval.spec import BASELINES, RECORD_SCHEMA, EpisodeSpec
+from ltlfleet.eval.spec import RECORD_SCHEMA, EpisodeSpec
 from ltlfleet.io.report import build_report
 from ltlfleet.runtime.setup import run_scenario
 from ltlfleet.world.scenario import Scenario, scenario_from_dict
@@ -38,10 +38,9 @@ _HEAVY = frozenset({"task", "visits", "visit_word", "initial_plan", "event_count
 def apply_spec(data: dict[str, Any], spec: EpisodeSpec) -> dict[str, Any]:
     """A copy of scenario ``data`` set up for ``spec``.
 
-    The shield setting is written only if this build's scenario model has a ``shield``
-    key (the shield lands separately); otherwise the record says ``"shield": null``.
-    A baseline (:data:`~ltlfleet.eval.spec.BASELINES`) runs unshielded unless the spec
-    asks for the shield (``cbf+shield``).
+    ``spec.shield`` None leaves the scenario's default, which the scenario model decides:
+    on, but off for a baseline (:data:`~ltlfleet.world.config.BASELINES`) unless the spec
+    asks for it (``cbf+shield``).
     """
     out = copy.deepcopy(data)
     out["strategy"] = spec.strategy
@@ -49,11 +48,8 @@ def apply_spec(data: dict[str, Any], spec: EpisodeSpec) -> dict[str, Any]:
     out["duration_s"] = spec.duration_s
     if not spec.people:
         out["people"] = []
-    shield = spec.shield
-    if shield is None and spec.strategy in BASELINES:
-        shield = False
-    if shield is not None and "shield" in Scenario.model_fields:
-        out["shield"] = shield
+    if spec.shield is not None:
+        out["shield"] = spec.shield
     return out
 
 
@@ -62,11 +58,6 @@ def episode_scenario(spec: EpisodeSpec) -> tuple[Scenario, dict[str, Any], dict[
     gen = generate(spec.family, spec.scenario_seed, name=f"{spec.family}-{spec.index:04d}")
     data = apply_spec(gen.data, spec)
     return scenario_from_dict(data, source=f"<{gen.data['name']}>"), data, gen.meta
-
-
-def _shield_of(sc: Scenario) -> Any:
-    shield = getattr(sc, "shield", None)
-    return getattr(shield, "enabled", shield)  # ShieldParams -> its on/off switch
 
 
 def run_episode(sc: Scenario, spec: EpisodeSpec, meta: dict[str, Any]) -> dict[str, Any]:
@@ -80,7 +71,7 @@ def run_episode(sc: Scenario, spec: EpisodeSpec, meta: dict[str, Any]) -> dict[s
         "meta": meta,
         "robots": len(sc.robots),
         "people": len(sc.people),
-        "shield": _shield_of(sc),
+        "shield": sc.shield.enabled,
         "robot_hours": round(len(sc.robots) * sc.duration_s / 3600.0, 6),
     }
     try:

@@ -63,6 +63,9 @@ from ltlfleet.runtime.strategies import (
     SensedDisc,
 )
 from ltlfleet.runtime.strategies.comm_free_problem import (
+    DISC_TIERS,
+    MAX_STATIC,
+    MAX_TRAPS,
     discs_in_the_way,
     extrapolate,
     max_planes,
@@ -80,10 +83,6 @@ from ltlfleet.runtime.strategies.nominal import NominalStrategy, task_lost
 
 __all__ = ["CommFreeMemory", "CommFreeStrategy", "make", "mpc_problem_for", "static_shapes"]
 
-MAX_SENSED = 4
-DISC_TIERS = (1, 2, MAX_SENSED)
-MAX_STATIC = 4
-MAX_TRAPS = 4
 DETOUR_MARGIN_M = 0.03  # clearance asked of the straight line to the next waypoint
 LET_PASS_KEEP_M = 0.35  # a crossing person this far from the footprint: wait, no MPC
 

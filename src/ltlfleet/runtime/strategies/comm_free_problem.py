@@ -22,6 +22,9 @@ from ltlfleet.runtime.strategies import (
 )
 
 __all__ = [
+    "DISC_TIERS",
+    "MAX_STATIC",
+    "MAX_TRAPS",
     "discs_in_the_way",
     "extrapolate",
     "max_planes",
@@ -35,8 +38,6 @@ MAX_SENSED = 4
 DISC_TIERS = (1, 2, MAX_SENSED)
 MAX_STATIC = 4
 MAX_TRAPS = 4
-DETOUR_MARGIN_M = 0.03  # clearance asked of the straight line to the next waypoint
-LET_PASS_KEEP_M = 0.35  # a crossing person this far from the footprint: wait, no MPC
 
 
 def static_shapes(ctx: AgentContext) -> tuple[Shape, ...]:

@@ -49,7 +49,7 @@ from ltlfleet.control.nominal import PlanProgress, advance_progress, start_progr
 from ltlfleet.control.shield.filter import ShieldInput, ShieldMap, ShieldResult, shield, shield_map
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError
-from ltlfleet.geometry import MovingDisc, Pose
+from ltlfleet.geometry import Pose
 from ltlfleet.planning import Plan, optimal_plan
 from ltlfleet.runtime.recovery import keeps_plan, recoverable, recovery_command, recovery_target
 from ltlfleet.runtime.strategies import (
@@ -268,10 +268,7 @@ class Agent:
         """The command after the safety shield; an event when an intervention starts."""
         if self.shield is None:
             return command
-        discs = tuple(
-            MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps, d.vy_mps)
-            for d in detections.robots + detections.people
-        )
+        discs = tuple(d.disc for d in detections.robots + detections.people)
         robots = frozenset(range(len(detections.robots)))
         x = ShieldInput(pose, self.last_command, self.region, self.buchi, discs, robots,
                         self.shield_action == "evade")  # fmt: skip

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 import numpy.typing as npt
 
-from ltlfleet.geometry import Point
+from ltlfleet.geometry import MovingDisc, Point
 
 if TYPE_CHECKING:
     from ltlfleet.sim.world import SimModel, WorldState
@@ -44,6 +44,12 @@ class SensedDisc:
     vx_mps: float
     vy_mps: float
     radius_m: float
+
+    @property
+    def disc(self) -> MovingDisc:
+        """This body as the moving disc the geometry and the controllers take."""
+        return MovingDisc(self.position.x_m, self.position.y_m, self.radius_m, self.vx_mps,
+                          self.vy_mps)  # fmt: skip
 
 
 @dataclass(frozen=True, slots=True)

@@ -44,10 +44,7 @@ __all__ = ["CbfStrategy", "filter_command", "make"]
 
 
 def _discs(sensed: tuple[SensedDisc, ...]) -> tuple[MovingDisc, ...]:
-    return tuple(
-        MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps, d.vy_mps)
-        for d in sensed
-    )
+    return tuple(d.disc for d in sensed)
 
 
 def filter_command(

@@ -38,7 +38,6 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ltlfleet.control.mpc.controller import (
-    MovingDisc,
     MpcResult,
     MpcSolver,
     MpcWarmStart,
@@ -233,8 +232,7 @@ def _let_pass(ctx: AgentContext, obs: Observation,
         return False
     r = ctx.footprint_radius_m
     return all(
-        crossing_ahead(here, goal, MovingDisc(d.position.x_m, d.position.y_m, d.radius_m,
-                                              d.vx_mps, d.vy_mps),
+        crossing_ahead(here, goal, d.disc,
                        way_m=r + d.radius_m + ctx.mpc.clearance_m,
                        keep_m=r + d.radius_m + LET_PASS_KEEP_M, horizon_s=ctx.mpc.horizon_s)
         for d, seen in tracked if seen == obs.time_s

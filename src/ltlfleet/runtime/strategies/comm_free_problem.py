@@ -73,10 +73,7 @@ def mpc_problem_for(
     reach = ctx.bounds.v_max_mps * ctx.mpc.horizon_s + 1.0
     found = obs.robots + obs.people if discs is None else discs
     sensed = sorted(found, key=lambda d: d.position.distance_to(p))
-    moving = tuple(
-        MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps, d.vy_mps)
-        for d in sensed[:max_sensed]
-    )
+    moving = tuple(d.disc for d in sensed[:max_sensed])
     traps_idx = sorted(avoid_regions(ctx.task, obs.buchi, obs.region)) if obs.buchi else []
     traps = tuple(ctx.workspace.regions[i].shape for i in traps_idx)
     region = ctx.workspace.regions[target]

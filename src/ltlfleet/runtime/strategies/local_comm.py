@@ -110,10 +110,7 @@ class LocalCommMemory:
 
 
 def _sensed(obs: Observation) -> tuple[MovingDisc, ...]:
-    return tuple(
-        MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps, d.vy_mps)
-        for d in (*obs.robots, *obs.people)
-    )
+    return tuple(d.disc for d in (*obs.robots, *obs.people))
 
 
 @dataclass(frozen=True, slots=True)

@@ -27,7 +27,7 @@ from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts, o
 from ltlfleet.coordination.people import MeetingRule, person_conflicts
 from ltlfleet.coordination.trajectory import clip_to_disc, path_regions
 from ltlfleet.errors import FormatError
-from ltlfleet.geometry import MovingDisc, Point
+from ltlfleet.geometry import Point
 from ltlfleet.runtime.strategies import AgentContext, Observation
 from ltlfleet.transport import codec
 
@@ -96,8 +96,7 @@ def outranking(
 
 def people_in_the_way(ctx: AgentContext, obs: Observation, me: LocalTrajectory) -> list[Conflict]:
     """Sensed people in the way of ``me`` (coordination.people): they outrank me."""
-    people = [(d.name, MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps,
-                                  d.vy_mps)) for d in obs.people]
+    people = [(d.name, d.disc) for d in obs.people]
     if not people:
         return []
     lc = ctx.local_comm

@@ -28,7 +28,6 @@ from typing import Any, Generic, TypeVar
 from ltlfleet.control.mic import MicResult, Obstacle, Surroundings, margin_problems, mix
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import ScenarioError
-from ltlfleet.geometry import MovingDisc
 from ltlfleet.humans.inputs import Takeover, is_input, update_takeover
 from ltlfleet.planning import avoid_regions
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation, Strategy
@@ -55,10 +54,7 @@ def surroundings(ctx: AgentContext, obs: Observation) -> Surroundings:
     The trap regions are :func:`ltlfleet.planning.avoid_regions` (the one rule the
     shield and the MPC use too).
     """
-    discs: tuple[Obstacle, ...] = tuple(
-        MovingDisc(d.position.x_m, d.position.y_m, d.radius_m, d.vx_mps, d.vy_mps)
-        for d in obs.robots + obs.people
-    )
+    discs: tuple[Obstacle, ...] = tuple(d.disc for d in obs.robots + obs.people)
     ws = ctx.workspace
     traps = avoid_regions(ctx.task, obs.buchi, obs.region)
     return Surroundings(

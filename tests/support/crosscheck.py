@@ -177,11 +177,16 @@ def random_word(rng: random.Random, atoms: Sequence[str]) -> tuple[list[Letter],
 
 
 def check_exclusive(
-    f: Formula, group: Sequence[str], *, words: int = 20, seed: int = 0
+    f: Formula,
+    group: Sequence[str],
+    *,
+    words: int = 20,
+    seed: int = 0,
+    symbolic: bool | None = None,
 ) -> Failure | None:
     """``translate(f, exclusive=[group])`` against the lasso evaluator on words where at
     most one atom of ``group`` holds at a time."""
-    nba = translate(f, exclusive=[list(group)])
+    nba = translate(f, exclusive=[list(group)], symbolic=symbolic)
     rng = random.Random(seed)
     atoms = sorted(f.atoms() | set(group))
     for _ in range(words):
@@ -203,14 +208,20 @@ def _one_of(rng: random.Random, letter: Letter, group: Sequence[str]) -> Letter:
     return frozenset((letter - set(group)) | keep)
 
 
-def check(f: Formula, *, words: int = 20, seed: int = 0) -> Failure | None:
-    """Cross-check the translations of ``f``; None when all agree (see the module doc)."""
+def check(
+    f: Formula, *, words: int = 20, seed: int = 0, symbolic: bool | None = None
+) -> Failure | None:
+    """Cross-check the translations of ``f``; None when all agree (see the module doc).
+
+    ``symbolic`` is passed to :func:`translate` (True: BDD letter sets whatever the
+    number of atoms).
+    """
     nf = Not(f)
     auts = {
-        "f": translate(f),
-        "f(nosimp)": translate(f, simplify=False),
-        "!f": translate(nf),
-        "!f(nosimp)": translate(nf, simplify=False),
+        "f": translate(f, symbolic=symbolic),
+        "f(nosimp)": translate(f, simplify=False, symbolic=symbolic),
+        "!f": translate(nf, symbolic=symbolic),
+        "!f(nosimp)": translate(nf, simplify=False, symbolic=symbolic),
     }
     for pos in ("f", "f(nosimp)"):
         for neg in ("!f", "!f(nosimp)"):

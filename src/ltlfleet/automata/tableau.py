@@ -25,6 +25,7 @@ from collections import deque
 
 from ltlfleet.automata.letters import LetterSpace
 from ltlfleet.automata.normal import is_gf, mk_and, mk_or
+from ltlfleet.automata.symbolic import SymbolicSpace
 from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, sccs
 from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
 from ltlfleet.logic.formula import FALSE, TRUE, Formula, Op
@@ -50,12 +51,12 @@ class Builder:
         atoms: tuple[str, ...],
         *,
         suspend: bool = False,
-        space: LetterSpace | None = None,
+        space: LetterSpace | SymbolicSpace | None = None,
         budgets: Budgets = DEFAULT_BUDGETS,
     ) -> None:
         self.suspend = suspend
         self.budgets = budgets
-        self.space = LetterSpace(len(atoms)) if space is None else space
+        self.space: LetterSpace | SymbolicSpace = space or LetterSpace(len(atoms))
         self.atom_index = {a: i for i, a in enumerate(atoms)}
         self.promise_ids: dict[Formula, int] = {}
         self.exp_memo: dict[Formula, list[Term]] = {}

@@ -32,6 +32,7 @@ from ltlfleet.automata.fairness import gf_conjunction
 from ltlfleet.automata.letters import LetterSpace, exclusive_letters
 from ltlfleet.automata.normal import fold_weak_untils, mk_and, mk_or, nnf
 from ltlfleet.automata.reduce import merge_initial, reduce_simulation
+from ltlfleet.automata.symbolic import SymbolicSpace
 from ltlfleet.automata.tableau import Builder, build_tgba
 from ltlfleet.automata.tgba import Tgba, compress, letter_blocks, prune_useless, unpack
 from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
@@ -71,23 +72,38 @@ class Alphabet:
     """What one translation works over: the atoms (bit order), letters and budgets."""
 
     atoms: tuple[str, ...]
-    space: LetterSpace
+    space: LetterSpace | SymbolicSpace
     budgets: Budgets = DEFAULT_BUDGETS
 
     @property
     def exclusive(self) -> bool:
         return self.space.letters is not None
 
+    @property
+    def symbolic(self) -> bool:
+        return isinstance(self.space, SymbolicSpace)
+
+
+#: Above this many letters a translation works on BDD letter sets
+#: (:mod:`ltlfleet.automata.symbolic`) instead of enumerating them; every formula of
+#: bench.ltl (at most 10 atoms) and of the cross-check (3-6 atoms) stays enumerated.
+SYMBOLIC_LETTERS = 1 << 12
+
 
 def alphabet(
     f: Formula,
     exclusive: Iterable[Iterable[str]] = (),
     budgets: Budgets = DEFAULT_BUDGETS,
+    *,
+    symbolic: bool | None = None,
 ) -> Alphabet:
     """The alphabet of ``f``: its atoms, with the exclusive groups restricted to them.
 
-    Raises :class:`~ltlfleet.errors.BudgetExceededError` when the translator would
-    enumerate more letters than ``budgets.alphabet_letters``.
+    ``symbolic`` chooses BDD letter sets (True), enumerated ones (False), or, by
+    default, BDDs above ``SYMBOLIC_LETTERS`` letters. Raises
+    :class:`~ltlfleet.errors.BudgetExceededError` when the enumerated path would
+    enumerate more letters than ``budgets.alphabet_letters`` (the symbolic path
+    checks its letter blocks against that budget after the tableau instead).
     """
     atoms = atom_order(f)
     index = {a: i for i, a in enumerate(atoms)}
@@ -102,6 +118,8 @@ def alphabet(
         if len(members) >= 2:
             groups.append(tuple(sorted(index[a] for a in members)))
     letters = exclusive_letters(len(atoms), tuple(groups))
+    if symbolic or (symbolic is None and letters > SYMBOLIC_LETTERS):
+        return Alphabet(atoms, SymbolicSpace(len(atoms), tuple(groups)), budgets)
     check(
         budgets,
         "alphabet_letters",
@@ -112,15 +130,22 @@ def alphabet(
     return Alphabet(atoms, LetterSpace(len(atoms), tuple(groups)), budgets)
 
 
-def translate_tgbas(f: Formula, *, simplify: bool = True) -> list[Tgba]:
+def translate_tgbas(
+    f: Formula, *, simplify: bool = True, symbolic: bool | None = None
+) -> list[Tgba]:
     """Reduced TGBAs of ``f`` (over letter sets) from every construction variant tried."""
-    tgbas, blocks = _reduced_tgbas(f, alphabet(f), simplify=simplify)
+    ab = alphabet(f, symbolic=symbolic)
+    tgbas, blocks = _reduced_tgbas(f, ab, simplify=simplify)
     if blocks is None:
         return tgbas
-    return [_unpacked(t, blocks) for t in tgbas]
+    return [_unpacked(t, blocks, ab.space) for t in tgbas]
 
 
-def _unpacked(aut: Tgba, blocks: tuple[int, ...]) -> Tgba:
+def _unpacked(
+    aut: Tgba, blocks: tuple[int, ...], space: LetterSpace | SymbolicSpace
+) -> Tgba:
+    if isinstance(space, SymbolicSpace):
+        return space.unpacked(aut, blocks)
     edges = tuple(tuple((unpack(lt, blocks), m, d) for lt, m, d in es) for es in aut.edges)
     return Tgba(aut.num_atoms, aut.num_sets, aut.initial, edges, aut.state_based, aut.accepting)
 
@@ -140,10 +165,12 @@ def _reduced_tgbas(
     for h in dict.fromkeys((fold_weak_untils(g), g)):
         raw += _variants(h, ab)
     blocks = None
-    if len(atoms) >= COMPRESS_ATOMS and not ab.exclusive:
+    if isinstance(ab.space, SymbolicSpace):
+        blocks, raw = ab.space.compressed(raw, ab.budgets)
+    elif len(atoms) >= COMPRESS_ATOMS and not ab.exclusive:
         blocks = letter_blocks(raw, (1 << len(atoms)) // 8)
-    if blocks is not None:
-        raw = [compress(t, blocks) for t in raw]
+        if blocks is not None:
+            raw = [compress(t, blocks) for t in raw]
     out: list[Tgba] = []
     for reduced in _reduce_within_budget([prune_useless(t) for t in raw], reverse=TGBA_REVERSE):
         if all(reduced != o for o in out):
@@ -263,6 +290,7 @@ def translate(
     simplify: bool = True,
     exclusive: Iterable[Iterable[str]] = (),
     budgets: Budgets = DEFAULT_BUDGETS,
+    symbolic: bool | None = None,
 ) -> Buchi:
     """A state-based Büchi automaton accepting exactly the words that satisfy ``f``.
 
@@ -277,6 +305,8 @@ def translate(
     are translated with independent Boolean blocks abstracted (see
     :mod:`ltlfleet.automata.abstract`). Work beyond ``budgets`` (letters enumerated,
     automaton states) raises :class:`~ltlfleet.errors.BudgetExceededError`.
+    ``symbolic`` forces BDD letter sets (True) or enumerated ones (False); by default
+    formulas over more than ``SYMBOLIC_LETTERS`` letters are translated symbolically.
     """
     groups = tuple(tuple(g) for g in exclusive)
     fair = gf_conjunction(f, groups)
@@ -284,8 +314,9 @@ def translate(
         return fair
     body, blocks = abstract(f)
     if not blocks:
-        return _translate(f, alphabet(f, groups, budgets), simplify=simplify)
-    nba = _translate(body, alphabet(body, groups, budgets), simplify=simplify)
+        ab = alphabet(f, groups, budgets, symbolic=symbolic)
+        return _translate(f, ab, simplify=simplify)
+    nba = _translate(body, alphabet(body, groups, budgets, symbolic=symbolic), simplify=simplify)
     return concretize(nba, blocks, atom_order(f), name=str(f) if _has_printer() else "")
 
 
@@ -318,7 +349,7 @@ def _translate(f: Formula, ab: Alphabet, *, simplify: bool) -> Buchi:
     if _prefix_independent(f):
         ba = merge_initial(ba)
     if blocks is not None:
-        ba = _unpacked(ba, blocks)
+        ba = _unpacked(ba, blocks, ab.space)
     return to_buchi(ba, ab.atoms, name=str(f) if _has_printer() else "", space=ab.space)
 
 
@@ -341,7 +372,11 @@ def _has_printer() -> bool:
 
 
 def to_buchi(
-    aut: Tgba, atoms: tuple[str, ...], *, name: str = "", space: LetterSpace | None = None
+    aut: Tgba,
+    atoms: tuple[str, ...],
+    *,
+    name: str = "",
+    space: LetterSpace | SymbolicSpace | None = None,
 ) -> Buchi:
     """The public :class:`Buchi` of a state-based working automaton."""
     if not aut.state_based:

@@ -60,7 +60,10 @@ def test_patrol_thirty_exclusive_regions() -> None:
     regions = [f"R{i}" for i in range(1, 37)]
     f = parse(" && ".join(f"[]<> R{i}" for i in range(1, 31)) + " && [] !R31")
     with pytest.raises(BudgetExceededError, match=r"alphabet_letters.*--exclusive-ap"):
-        translate(f)
+        translate(f, symbolic=False)  # 2**31 letters, refused before any is built
+    with pytest.raises(BudgetExceededError, match=r"alphabet_letters.*--exclusive-ap"):
+        # symbolically: 2**30 terms in the one tableau state (2**12 allowed here)
+        translate(f, budgets=Budgets(alphabet_letters=1 << 12))
     nba = translate(f, exclusive=[regions])
     assert nba.num_states == 31
     # one region at a time: a tour of R1..R30 is accepted, one through R31 is not

@@ -209,7 +209,8 @@ def test_spot_lexical_rule_on_the_command_line(capsys: pytest.CaptureFixture[str
 def test_exclusive_ap_groups(capsys: pytest.CaptureFixture[str]) -> None:
     regions = ",".join(f"R{i}" for i in range(1, 21))
     text = " & ".join(f"GF R{i}" for i in range(1, 20)) + " & G !R20"
-    assert main(["translate", text]) == 4  # 2**20 letters: over the alphabet budget
+    # 2**19 tableau terms in one state (a small budget makes the symbolic path stop soon)
+    assert main(["translate", "--budget", "alphabet_letters=4096", text]) == 4
     assert "alphabet_letters" in capsys.readouterr().err
     assert main(["translate", "--exclusive-ap", regions, text]) == 0
     nba = parse_hoa(capsys.readouterr().out)

@@ -98,6 +98,44 @@ def formula_stream(seed: int, count: int, *, max_size: int = 30) -> list[Formula
     return out
 
 
+def many_atom_formula(
+    rng: random.Random, *, slots: int = 4, atoms_per_slot: int = 5, skeleton_size: int = 8
+) -> Formula:
+    """A random temporal skeleton over ``slots`` places, each a random Boolean formula.
+
+    Slot ``j`` reads atoms ``p(j*k) .. p(j*k+k-1)`` (``k = atoms_per_slot``) and the first
+    atom of slot ``j+1``, each once, under random ``&``/``|`` and negations, so all
+    ``slots * k`` atoms occur and no slot is a block of its own atoms (the abstraction of
+    :mod:`ltlfleet.automata.abstract` does not apply). The alphabet is ``2**(slots*k)``
+    letters while the automaton is that of the small skeleton.
+    """
+    names = [f"s{j}" for j in range(slots)]
+    while True:
+        skeleton = random_formula(rng, names, skeleton_size)
+        if skeleton.atoms() == set(names):
+            break
+    props = {}
+    for j in range(slots):
+        local = [f"p{j * atoms_per_slot + i}" for i in range(atoms_per_slot)]
+        local.append(f"p{(j + 1) % slots * atoms_per_slot}")
+        rng.shuffle(local)
+        leaves = [ap(a) if rng.random() < 0.6 else Not(ap(a)) for a in local]
+        while len(leaves) > 1:
+            k = rng.randrange(len(leaves) - 1)
+            pair = (leaves[k], leaves[k + 1])
+            leaves[k : k + 2] = [And(*pair) if rng.random() < 0.5 else Or(*pair)]
+        props[names[j]] = leaves[0]
+    return _substitute(skeleton, props)
+
+
+def _substitute(f: Formula, table: dict[str, Formula]) -> Formula:
+    if f.op is Op.AP:
+        return table.get(f.name or "", f)
+    if not f.children:
+        return f
+    return Formula(f.op, tuple(_substitute(c, table) for c in f.children), f.name)
+
+
 # -- product emptiness ----------------------------------------------------------------
 
 

@@ -106,13 +106,20 @@ class Bdd:
             return g
         if f == FALSE or g == FALSE:
             return FALSE
-        key = (f, g) if f < g else (g, f)
+        if f > g:
+            f, g = g, f
+        key = (f, g)
         hit = self._and.get(key)
         if hit is None:
-            v = min(self.level[f], self.level[g])
-            f0, f1 = self._cof(f, v)
-            g0, g1 = self._cof(g, v)
-            hit = self._and[key] = self.mk(v, self.and_(f0, g0), self.and_(f1, g1))
+            vf, vg = self.level[f], self.level[g]
+            lo, hi = self.lo, self.hi
+            if vf == vg:
+                hit = self.mk(vf, self.and_(lo[f], lo[g]), self.and_(hi[f], hi[g]))
+            elif vf < vg:
+                hit = self.mk(vf, self.and_(lo[f], g), self.and_(hi[f], g))
+            else:
+                hit = self.mk(vg, self.and_(f, lo[g]), self.and_(f, hi[g]))
+            self._and[key] = hit
         return hit
 
     def or_(self, f: int, g: int) -> int:
@@ -122,13 +129,20 @@ class Bdd:
             return g
         if f == TRUE or g == TRUE:
             return TRUE
-        key = (f, g) if f < g else (g, f)
+        if f > g:
+            f, g = g, f
+        key = (f, g)
         hit = self._or.get(key)
         if hit is None:
-            v = min(self.level[f], self.level[g])
-            f0, f1 = self._cof(f, v)
-            g0, g1 = self._cof(g, v)
-            hit = self._or[key] = self.mk(v, self.or_(f0, g0), self.or_(f1, g1))
+            vf, vg = self.level[f], self.level[g]
+            lo, hi = self.lo, self.hi
+            if vf == vg:
+                hit = self.mk(vf, self.or_(lo[f], lo[g]), self.or_(hi[f], hi[g]))
+            elif vf < vg:
+                hit = self.mk(vf, self.or_(lo[f], g), self.or_(hi[f], g))
+            else:
+                hit = self.mk(vg, self.or_(f, lo[g]), self.or_(f, hi[g]))
+            self._or[key] = hit
         return hit
 
     def diff(self, f: int, g: int) -> int:
@@ -189,35 +203,63 @@ class Bdd:
     def partition(self, sets: Sequence[int], limit: int) -> list[tuple[int, int]] | None:
         """The coarsest partition of the assignments that every function of ``sets`` respects.
 
-        Returns ``(block, signature)`` pairs: ``signature`` has bit ``k`` set when
-        the block lies inside ``sets[k]``. Computed by one recursion over the
-        cofactors of all the sets at once, so the cost follows the number of blocks
-        (and cofactor tuples), not ``2**n``. None when more than ``limit`` blocks.
+        Returns ``(block, signature)`` pairs sorted by signature: ``signature`` has
+        bit ``k`` set when the block lies inside ``sets[k]``. Computed by one
+        recursion over the cofactors of all the sets at once, on the distinct
+        non-constant ones only (memoised), so the cost follows the number of blocks
+        and of cofactor tuples, not ``2**n``. None when there are more than ``limit``.
         """
         memo: dict[tuple[int, ...], dict[int, int] | None] = {}
-
-        def rec(nodes: tuple[int, ...]) -> dict[int, int] | None:
-            if nodes in memo:
-                return memo[nodes]
-            v = min(self.level[x] for x in nodes)
-            if v == self.n:
-                out: dict[int, int] | None = {
-                    sum(1 << k for k, x in enumerate(nodes) if x == TRUE): TRUE
-                }
-            else:
-                lo = rec(tuple(self.lo[x] if self.level[x] == v else x for x in nodes))
-                hi = rec(tuple(self.hi[x] if self.level[x] == v else x for x in nodes))
-                if lo is None or hi is None or len(lo.keys() | hi.keys()) > limit:
-                    out = None
-                else:
-                    out = {
-                        sig: self.mk(v, lo.get(sig, FALSE), hi.get(sig, FALSE))
-                        for sig in lo.keys() | hi.keys()
-                    }
-            memo[nodes] = out
-            return out
-
-        found = rec(tuple(sets))
+        found = self._lift(tuple(sets), memo, limit)
         if found is None:
             return None
-        return sorted(((b, s) for s, b in found.items()), key=lambda x: x[1])
+        return sorted(((b, sig) for sig, b in found.items()), key=lambda x: x[1])
+
+    def _lift(
+        self, nodes: tuple[int, ...], memo: dict[tuple[int, ...], dict[int, int] | None], limit: int
+    ) -> dict[int, int] | None:
+        """Blocks by signature over ``nodes`` (any nodes), from those of the distinct ones."""
+        distinct = tuple(sorted({x for x in nodes if x > TRUE}))
+        where = {x: j for j, x in enumerate(distinct)}
+        base = 0
+        masks = [0] * len(distinct)
+        for k, x in enumerate(nodes):
+            if x == TRUE:
+                base |= 1 << k
+            elif x != FALSE:
+                masks[where[x]] |= 1 << k
+        if distinct in memo:
+            inner = memo[distinct]
+        else:
+            inner = memo[distinct] = self._blocks(distinct, memo, limit)
+        if inner is None:
+            return None
+        out: dict[int, int] = {}
+        for sig, block in inner.items():
+            lifted = base
+            j = 0
+            while sig:
+                if sig & 1:
+                    lifted |= masks[j]
+                sig >>= 1
+                j += 1
+            out[lifted] = block
+        return out
+
+    def _blocks(
+        self, nodes: tuple[int, ...], memo: dict[tuple[int, ...], dict[int, int] | None], limit: int
+    ) -> dict[int, int] | None:
+        """Blocks by signature over distinct non-constant ``nodes``: split on the top variable."""
+        if not nodes:
+            return {0: TRUE}
+        v = min(self.level[x] for x in nodes)
+        lo = self._lift(tuple(self.lo[x] if self.level[x] == v else x for x in nodes), memo, limit)
+        if lo is None:
+            return None
+        hi = self._lift(tuple(self.hi[x] if self.level[x] == v else x for x in nodes), memo, limit)
+        if hi is None:
+            return None
+        sigs = lo.keys() | hi.keys()
+        if len(sigs) > limit:
+            return None
+        return {sig: self.mk(v, lo.get(sig, FALSE), hi.get(sig, FALSE)) for sig in sigs}

@@ -108,7 +108,7 @@ def as_sym(letters: int) -> SymLetters:
 class SymbolicSpace:
     """The letters over ``n`` atoms as BDDs, optionally restricted by exclusive groups."""
 
-    __slots__ = ("_groups", "bdd", "care", "full", "letters", "n")
+    __slots__ = ("_blocks", "_groups", "_known", "bdd", "care", "full", "letters", "n")
 
     def __init__(self, n: int, groups: tuple[tuple[int, ...], ...] = ()) -> None:
         self.n = n
@@ -120,6 +120,9 @@ class SymbolicSpace:
             care = self.bdd.and_(care, self._at_most_one(g))
         self.care = care
         self.full = self.wrap(care)
+        # the last compression's blocks and the guards it packed (block set -> node)
+        self._blocks: tuple[int, ...] = ()
+        self._known: dict[int, int] = {}
 
     def _at_most_one(self, group: tuple[int, ...]) -> int:
         m = self.bdd
@@ -215,6 +218,8 @@ class SymbolicSpace:
             )
             raise AssertionError("unreachable: the check raises")  # pragma: no cover
         blocks, packed = found
+        self._blocks = blocks
+        self._known = {bits: node for node, bits in packed.items()}
         out = []
         for aut in auts:
             edges = tuple(
@@ -225,6 +230,8 @@ class SymbolicSpace:
 
     def unpack(self, packed: int, blocks: tuple[int, ...]) -> int:
         """The letter set of a block set."""
+        if blocks is self._blocks and packed in self._known:
+            return self.wrap(self._known[packed])
         node = FALSE
         j = 0
         while packed:

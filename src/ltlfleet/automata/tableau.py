@@ -21,6 +21,7 @@ Two things keep the automaton small and the construction fast:
 
 from __future__ import annotations
 
+import sys
 from collections import deque
 
 from ltlfleet.automata.letters import LetterSpace
@@ -34,6 +35,10 @@ from ltlfleet.logic.implication import is_universal
 Term = tuple[int, int, frozenset[Formula]]  # (letters, promise mask, next obligations)
 
 _EMPTY: frozenset[Formula] = frozenset()
+_TERMS_WHAT = (
+    "LTL translation, pairs of terms in one tableau product on the symbolic path"
+    " (declare atoms of which at most one holds with --exclusive-ap)"
+)
 
 
 def conjuncts(f: Formula) -> frozenset[Formula]:
@@ -62,6 +67,9 @@ class Builder:
         self.exp_memo: dict[Formula, list[Term]] = {}
         self.state_memo: dict[frozenset[Formula], list[Term]] = {}
         self.full = self.space.full
+        # BDD letter sets do not bound the terms of an expansion as 2**n letters do
+        symbolic = isinstance(self.space, SymbolicSpace)
+        self.max_terms = budgets.alphabet_letters if symbolic else sys.maxsize
 
     def promise(self, f: Formula) -> int:
         i = self.promise_ids.get(f)
@@ -151,6 +159,8 @@ class Builder:
 
     def product(self, xs: list[Term], ys: list[Term]) -> list[Term]:
         """The conjunction of two expansions (each already free of dominated letters)."""
+        if len(xs) * len(ys) > self.max_terms:
+            check(self.budgets, "alphabet_letters", len(xs) * len(ys), what=_TERMS_WHAT)
         out = []
         for l1, p1, n1 in xs:
             for l2, p2, n2 in ys:

@@ -6,10 +6,12 @@ automata of ``f`` and ``!f`` (with and without the simplifier) are empty and tha
 four agree with the exact lasso evaluator on ``--words`` random words. Every
 counterexample is minimised and printed (add it to tests/automata/test_crosscheck.py).
 Prints progress every 500 formulas and a summary; ``--max-seconds`` stops early (the
-summary says how many were checked).
+summary says how many were checked). ``--symbolic`` forces every translation onto
+the BDD letter sets of :mod:`ltlfleet.automata.symbolic` (by default formulas of 3-6
+atoms are translated over enumerated letters).
 
     python benchmarks/crosscheck.py [--count 20000] [--seed 1] [--words 10]
-        [--max-seconds S] [--json PATH] [--progress N]
+        [--max-seconds S] [--json PATH] [--progress N] [--symbolic]
 """
 
 from __future__ import annotations
@@ -35,20 +37,27 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--progress", type=int, default=500, help="print (and write --json) every N formulas"
     )
+    ap.add_argument(
+        "--symbolic", action="store_true", help="force BDD letter sets in every translation"
+    )
     args = ap.parse_args(argv)
+    sym = True if args.symbolic else None
     start = time.perf_counter()
     failures: list[dict[str, str]] = []
     slowest = (0.0, "")
     checked = 0
     for i, f in enumerate(formula_stream(args.seed, args.count)):
         t0 = time.perf_counter()
-        found = check(f, words=args.words, seed=i)
+        found = check(f, words=args.words, seed=i, symbolic=sym)
         dt = time.perf_counter() - t0
         slowest = max(slowest, (dt, str(f)))
         checked += 1
         if found is not None:
-            small = shrink(f, lambda g, i=i: check(g, words=4 * args.words, seed=i) is not None)
-            again = check(small, words=4 * args.words, seed=i)
+            small = shrink(
+                f,
+                lambda g, i=i: check(g, words=4 * args.words, seed=i, symbolic=sym) is not None,
+            )
+            again = check(small, words=4 * args.words, seed=i, symbolic=sym)
             reason = again.reason if again else found.reason
             failures.append({"formula": str(f), "minimised": str(small), "reason": reason})
             print(f"COUNTEREXAMPLE #{i}: {small}  ({reason})", flush=True)
@@ -85,6 +94,7 @@ def _write(
         "requested": args.count,
         "checked": checked,
         "words_per_formula": args.words,
+        "symbolic": bool(args.symbolic),
         "counterexamples": len(failures),
         "failures": failures,
         "seconds": round(elapsed, 1),

@@ -237,12 +237,10 @@ class Bdd:
         out: dict[int, int] = {}
         for sig, block in inner.items():
             lifted = base
-            j = 0
             while sig:
-                if sig & 1:
-                    lifted |= masks[j]
-                sig >>= 1
-                j += 1
+                low = sig & -sig
+                lifted |= masks[low.bit_length() - 1]
+                sig ^= low
             out[lifted] = block
         return out
 

@@ -191,12 +191,10 @@ class SymbolicSpace:
             return None
         packed = dict.fromkeys(sets, 0)
         for j, (_, sig) in enumerate(kept):
-            k = 0
             while sig:
-                if sig & 1:
-                    packed[sets[k]] |= 1 << j
-                sig >>= 1
-                k += 1
+                low = sig & -sig
+                packed[sets[low.bit_length() - 1]] |= 1 << j
+                sig ^= low
         return tuple(b for b, _ in kept), packed
 
     def compressed(
@@ -233,11 +231,9 @@ class SymbolicSpace:
         if blocks is self._blocks and packed in self._known:
             return self.wrap(self._known[packed])
         node = FALSE
-        j = 0
         while packed:
             low = packed & -packed
-            j = low.bit_length() - 1
-            node = self.bdd.or_(node, blocks[j])
+            node = self.bdd.or_(node, blocks[low.bit_length() - 1])
             packed ^= low
         return self.wrap(node)
 

@@ -23,4 +23,4 @@ people:
              robot_range_m: 0.6}
 strategy: local-comm
 connectivity: 8
-duration_s: 120
+duration_s: 240

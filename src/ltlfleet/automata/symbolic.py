@@ -230,12 +230,16 @@ class SymbolicSpace:
         """The letter set of a block set."""
         if blocks is self._blocks and packed in self._known:
             return self.wrap(self._known[packed])
-        node = FALSE
+        nodes = []
         while packed:
             low = packed & -packed
-            node = self.bdd.or_(node, blocks[low.bit_length() - 1])
+            nodes.append(blocks[low.bit_length() - 1])
             packed ^= low
-        return self.wrap(node)
+        # pairwise, so that the operands of each `or` stay small
+        while len(nodes) > 1:
+            pairs = [self.bdd.or_(a, b) for a, b in zip(nodes[::2], nodes[1::2], strict=False)]
+            nodes = pairs + nodes[len(pairs) * 2 :]
+        return self.wrap(nodes[0] if nodes else FALSE)
 
     def unpacked(self, aut: Tgba, blocks: tuple[int, ...]) -> Tgba:
         """``aut`` over block sets back over letter sets (BDDs)."""

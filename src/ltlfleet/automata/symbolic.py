@@ -132,10 +132,6 @@ class SymbolicSpace:
             out = m.or_(out, m.cube(1 << i, sum(1 << j for j in group if j != i)))
         return out
 
-    @property
-    def exclusive(self) -> bool:
-        return bool(self._groups)
-
     def wrap(self, node: int) -> int:
         """The node as a letter set (see :func:`as_letters`)."""
         return as_letters(SymLetters(self.bdd, node))

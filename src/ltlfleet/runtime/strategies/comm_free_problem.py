@@ -30,6 +30,7 @@ __all__ = [
     "max_planes",
     "mpc_problem_for",
     "passing_rule",
+    "smooth_velocity",
     "static_shapes",
     "track_discs",
 ]
@@ -147,6 +148,8 @@ def track_discs(
     """
     now = obs.robots + obs.people
     names = {d.name for d in now}
+    last = {d.name: d for d, _ in previous}
+    now = tuple(smooth_velocity(last.get(d.name), d) for d in now)
     kept = tuple(
         (d, seen) for d, seen in previous
         if d.name not in names and (obs.time_s - seen <= hold_s
@@ -154,6 +157,33 @@ def track_discs(
     )
     return tuple((d, obs.time_s) for d in now) + kept
 
+
+
+ROBOT_VELOCITY_GAIN = 0.25
+"""Weight of the newest sensed velocity of a robot in its running estimate (the rest is
+the previous estimate): an exponential moving average with a time constant of about
+four ticks."""
+
+
+def smooth_velocity(previous: SensedDisc | None, now: SensedDisc) -> SensedDisc:
+    """``now`` with the velocity of a *robot* averaged with its previous estimate.
+
+    Two comm-free robots a little closer than their sensing radius, each predicting the
+    other forward at the velocity it sensed this tick, can lock into a period-two
+    cycle: A sees B come at it and backs off, B sees A back off and comes on, and the
+    next tick both reverse (corridor-0016 of the sweep: two robots 0.64 m apart,
+    +-0.35 m/s every tick for 150 s, neither task progressing). The average of a
+    velocity that flips sign every tick is near zero, so the prediction stops
+    flipping; a robot that really drives on is followed within a second. People are
+    left as sensed: they do not react to the robot, and a walker who turns must be
+    seen turning at once.
+    """
+    if previous is None or now.kind != "robot" or previous.kind != "robot":
+        return now
+    a = ROBOT_VELOCITY_GAIN
+    vx = a * now.vx_mps + (1.0 - a) * previous.vx_mps
+    vy = a * now.vy_mps + (1.0 - a) * previous.vy_mps
+    return SensedDisc(now.kind, now.name, now.position, vx, vy, now.radius_m)
 
 
 def extrapolate(d: SensedDisc, seen_s: float, now_s: float, max_s: float = math.inf

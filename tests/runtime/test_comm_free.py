@@ -195,3 +195,61 @@ def test_a_robot_being_passed_is_held_longer_at_its_last_position() -> None:
     assert track_discs(seen, Obs(6.5), 1.5, passing=frozenset({"r"}),  # type: ignore[arg-type]
                        pass_hold_s=6.0) == ()
     assert extrapolate(other, 0.0, 3.0, 0.0).position == Point(1.0, 0.0)
+
+
+# corridor-0016 of the sweep (docs/evaluation.md), its two robots in the left room: they
+# meet 0.64 m apart at t = 28 s. Each predicting the other at the velocity sensed this
+# tick, they locked into reversing every tick (+-0.35 m/s) for the rest of the run.
+CHATTER = """
+name: chatter
+workspace:
+  grid: {rows: 3, cols: 10, cell_m: 1.0}
+  obstacles: [R3, R4, R5, R6, R7, R8, R23, R24, R25, R26, R27, R28]
+robots:
+  - name: robot0
+    start: {x_m: 1.5, y_m: 2.5, theta_rad: -0.859}
+    task: "[]<> R1 && []<> R12"
+  - name: robot2
+    start: {x_m: 0.5, y_m: 1.5, theta_rad: 0.969}
+    task: "[]<> R2 && []<> R1"
+connectivity: 8
+strategy: comm-free
+seed: 16
+duration_s: 36
+"""
+
+
+def test_two_robots_predicting_each_other_do_not_lock_into_reversing_every_tick() -> None:
+    import numpy as np
+
+    res = run_scenario(parse_scenario_text(CHATTER))
+    v = res.trace.robots[:, :, 3]
+    late = res.trace.times_s[1:] >= 26.0
+    flips = ((np.sign(v[1:]) * np.sign(v[:-1])) < 0)[late].sum(axis=0)
+    assert flips.max() < 20, flips  # with the sensed velocity as is: 80 and more each
+
+
+def test_a_robot_velocity_that_flips_every_tick_averages_out_a_steady_one_is_followed() -> None:
+    from ltlfleet.geometry import Point
+    from ltlfleet.runtime.strategies import SensedDisc
+    from ltlfleet.runtime.strategies.comm_free_problem import track_discs
+
+    class Obs:  # the fields track_discs reads
+        def __init__(self, t: float, robots: tuple[SensedDisc, ...],
+                     people: tuple[SensedDisc, ...] = ()) -> None:
+            self.time_s, self.robots, self.people = t, robots, people
+
+    def estimate(kind: str, vx: list[float]) -> list[float]:
+        tracked: tuple[tuple[SensedDisc, float], ...] = ()
+        out = []
+        for k, v in enumerate(vx):
+            d = SensedDisc(kind, "b", Point(1.0, 0.0), v, 0.0, 0.15)  # type: ignore[arg-type]
+            obs = Obs(0.1 * k, (d,)) if kind == "robot" else Obs(0.1 * k, (), (d,))
+            tracked = track_discs(tracked, obs, 1.5)  # type: ignore[arg-type]
+            out.append(tracked[0][0].vx_mps)
+        return out
+
+    flipping = estimate("robot", [0.35 * (-1) ** k for k in range(30)])
+    assert max(abs(v) for v in flipping[10:]) < 0.1
+    assert estimate("robot", [0.35] * 10)[-1] > 0.3  # within a second
+    assert estimate("person", [0.35 * (-1) ** k for k in range(5)])[-1] == 0.35  # as sensed

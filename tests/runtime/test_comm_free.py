@@ -253,3 +253,28 @@ def test_a_robot_velocity_that_flips_every_tick_averages_out_a_steady_one_is_fol
     assert max(abs(v) for v in flipping[10:]) < 0.1
     assert estimate("robot", [0.35] * 10)[-1] > 0.3  # within a second
     assert estimate("person", [0.35 * (-1) ** k for k in range(5)])[-1] == 0.35  # as sensed
+
+
+def _crossing(angle_deg: float, strategy: str, shield: bool) -> RunResult:
+    """A walker at 0.6 m/s (the evaluation's fastest) crosses open space straight through
+    the cell where the robot starts its patrol, 3 m away at t = 0."""
+    from ltlfleet.world.scenario import scenario_from_dict
+
+    a = math.radians(angle_deg)
+    dx, dy = 3 * math.cos(a), 3 * math.sin(a)
+    walk = [[3.5 + dx, 3.5 + dy], [3.5 - dx, 3.5 - dy]]
+    return run_scenario(scenario_from_dict({
+        "name": "crossing",
+        "workspace": {"grid": {"rows": 7, "cols": 7, "cell_m": 1.0}},
+        "robots": [{"name": "r", "start": {"x_m": 3.5, "y_m": 3.5},
+                    "task": "[]<> R25 && []<> R32"}],
+        "people": [{"name": "w", "motion": {"kind": "scripted", "waypoints": walk,
+                                           "speed_mps": 0.6}}],
+        "strategy": strategy, "duration_s": 9, "dt_s": 0.1, "shield": {"enabled": shield},
+    }))  # fmt: skip
+
+
+@pytest.mark.parametrize("angle_deg", [0.0, 45.0, 90.0, 135.0])
+def test_a_walker_crossing_open_space_does_not_hit_a_comm_free_robot(angle_deg: float) -> None:
+    assert _count(_crossing(angle_deg, "nominal", False), "collision") >= 1  # walked into
+    assert _count(_crossing(angle_deg, "comm-free", True), "collision") == 0

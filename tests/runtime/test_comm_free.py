@@ -278,3 +278,33 @@ def _crossing(angle_deg: float, strategy: str, shield: bool) -> RunResult:
 def test_a_walker_crossing_open_space_does_not_hit_a_comm_free_robot(angle_deg: float) -> None:
     assert _count(_crossing(angle_deg, "nominal", False), "collision") >= 1  # walked into
     assert _count(_crossing(angle_deg, "comm-free", True), "collision") == 0
+
+
+# corridor-0000 of the sweep: a swap through a one-cell corridor (R13-R18). The two
+# robots meet in it at t = 18 s, back off out of each other's sensing disc and come
+# back; judged only against robots sensed that tick, the standoff rule first saw the
+# other robot at 35 s (at the peak of a lunge, when the stall clock had just restarted).
+SWAP = """
+name: swap
+workspace:
+  grid: {rows: 3, cols: 10, cell_m: 1.0}
+  obstacles: [R3, R4, R5, R6, R7, R8, R23, R24, R25, R26, R27, R28]
+robots:
+  - name: robot0
+    start: {x_m: 1.5, y_m: 0.5, theta_rad: -0.957}
+    task: "[]<> R20 && []<> R21"
+  - name: robot1
+    start: {x_m: 9.5, y_m: 1.5, theta_rad: 1.119}
+    task: "[]<> R12 && []<> R30"
+connectivity: 8
+strategy: comm-free
+seed: 0
+duration_s: 28
+"""
+
+
+def test_a_corridor_standoff_is_resolved_within_seconds_of_the_meeting() -> None:
+    res = run_scenario(parse_scenario_text(SWAP))
+    gave = [e for e in res.events if e.kind == "conflict" and "standoff" in e.detail]
+    assert gave, "nobody gave way in 10 s of standoff"  # before: the first at 35.2 s
+    assert _count(res, "collision") == 0

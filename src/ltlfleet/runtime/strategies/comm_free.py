@@ -160,7 +160,8 @@ class CommFreeStrategy:
             if safe.v_mps == 0.0 and cmd.v_mps != 0.0:  # the straight line is barred:
                 safe = self._guard(ctx, obs, base.command)  # via the region's centre
             return Decision(safe, mem, base.plan, base.events)
-        verdict = resolve(ctx, obs, standoff, self.cuts)
+        held = tuple(d for d, seen in tracked if seen < obs.time_s)
+        verdict = resolve(ctx, obs, standoff, self.cuts, held)
         plan, events = base.plan, [*base.events, *verdict.events]
         if verdict.plan is not None and obs.region is not None:
             plan = verdict.plan

@@ -80,17 +80,31 @@ def update_stall(s: Standoff, target: int, here: Point, goal: Point, now_s: floa
     return s
 
 
-def _nearest_robot(obs: Observation) -> SensedDisc | None:
+def _nearest_robot(obs: Observation, held: tuple[SensedDisc, ...] = ()) -> SensedDisc | None:
     here = obs.pose.point
-    near = [d for d in obs.robots if d.position.distance_to(here) <= RANGE_M]
+    sensed = {d.name for d in obs.robots}
+    both = obs.robots + tuple(d for d in held if d.kind == "robot" and d.name not in sensed)
+    near = [d for d in both if d.position.distance_to(here) <= RANGE_M]
     return min(near, key=lambda d: d.position.distance_to(here)) if near else None
 
 
-def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[int]) -> Verdict:
-    """Apply the rule if the robot is stalled facing a robot; otherwise change nothing."""
+def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[int],
+            held: tuple[SensedDisc, ...] = ()) -> Verdict:
+    """Apply the rule if the robot is stalled facing a robot; otherwise change nothing.
+
+    The robot faced may be one sensed now or one of ``held``: robots lost from the
+    sensing disc a moment ago and still tracked (at their last position). Two robots
+    meeting head-on in a one-cell corridor back off out of each other's sensing disc
+    and come back, again and again; each comes within sensing range only at the peak
+    of its lunge forward, which is also when its distance to its target is best, so
+    the stall clock restarts just then (corridor-0000 of the sweep: 17 s of that before
+    either gave way, at every meeting). A held robot is judged as standing where it
+    was last seen: it is not taken to be making way (a robot backing out of the disc
+    is lost with its velocity pointing away).
+    """
     if obs.time_s - s.since_s < STALL_S or obs.region is None or not obs.buchi:
         return Verdict(s)
-    other = _nearest_robot(obs)
+    other = _nearest_robot(obs, held)
     if other is None:
         return Verdict(s)
     ws = ctx.workspace
@@ -98,7 +112,7 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     if o is None:
         return Verdict(s)
     fresh = replace(s, since_s=obs.time_s, best_m=math.inf)  # judge again after STALL_S
-    if _making_way(obs.pose.point, other):  # it gives way already: wait for it
+    if other in obs.robots and _making_way(obs.pose.point, other):  # it gives way already
         return Verdict(fresh)
     me = (ctx.name, obs.region, obs.pose.point)
     if not gives_way(ctx.ts, cuts, ctx.centres, me, (other.name, o, other.position)):

@@ -299,7 +299,7 @@ robots:
 connectivity: 8
 strategy: comm-free
 seed: 0
-duration_s: 28
+duration_s: 25
 """
 
 

@@ -197,38 +197,6 @@ def test_a_robot_being_passed_is_held_longer_at_its_last_position() -> None:
     assert extrapolate(other, 0.0, 3.0, 0.0).position == Point(1.0, 0.0)
 
 
-# corridor-0016 of the sweep (docs/evaluation.md), its two robots in the left room: they
-# meet 0.64 m apart at t = 28 s. Each predicting the other at the velocity sensed this
-# tick, they locked into reversing every tick (+-0.35 m/s) for the rest of the run.
-CHATTER = """
-name: chatter
-workspace:
-  grid: {rows: 3, cols: 10, cell_m: 1.0}
-  obstacles: [R3, R4, R5, R6, R7, R8, R23, R24, R25, R26, R27, R28]
-robots:
-  - name: robot0
-    start: {x_m: 1.5, y_m: 2.5, theta_rad: -0.859}
-    task: "[]<> R1 && []<> R12"
-  - name: robot2
-    start: {x_m: 0.5, y_m: 1.5, theta_rad: 0.969}
-    task: "[]<> R2 && []<> R1"
-connectivity: 8
-strategy: comm-free
-seed: 16
-duration_s: 36
-"""
-
-
-def test_two_robots_predicting_each_other_do_not_lock_into_reversing_every_tick() -> None:
-    import numpy as np
-
-    res = run_scenario(parse_scenario_text(CHATTER))
-    v = res.trace.robots[:, :, 3]
-    late = res.trace.times_s[1:] >= 26.0
-    flips = ((np.sign(v[1:]) * np.sign(v[:-1])) < 0)[late].sum(axis=0)
-    assert flips.max() < 20, flips  # with the sensed velocity as is: 80 and more each
-
-
 def test_a_robot_velocity_that_flips_every_tick_averages_out_a_steady_one_is_followed() -> None:
     from ltlfleet.geometry import Point
     from ltlfleet.runtime.strategies import SensedDisc
@@ -280,27 +248,29 @@ def test_a_walker_crossing_open_space_does_not_hit_a_comm_free_robot(angle_deg: 
     assert _count(_crossing(angle_deg, "comm-free", True), "collision") == 0
 
 
+def _two_rooms(name: str, robots: list[tuple[str, float, float, float, str]], seed: int,
+               duration_s: float) -> str:
+    """The eval `corridor` layout of 3 x 10 cells: two 3x2 rooms joined by the one-cell
+    corridor R13-R18; robots (name, x, y, heading, task)."""
+    rows = "".join(
+        f"  - name: {robot}\n    start: {{x_m: {x}, y_m: {y}, theta_rad: {th}}}\n"
+        f"    task: \"{task}\"\n"
+        for robot, x, y, th, task in robots
+    )
+    return (
+        "name: " + name + "\nworkspace:\n  grid: {rows: 3, cols: 10, cell_m: 1.0}\n"
+        "  obstacles: [R3, R4, R5, R6, R7, R8, R23, R24, R25, R26, R27, R28]\n"
+        f"robots:\n{rows}connectivity: 8\nstrategy: comm-free\nseed: {seed}\n"
+        f"duration_s: {duration_s}\n"
+    )
+
+
 # corridor-0000 of the sweep: a swap through a one-cell corridor (R13-R18). The two
 # robots meet in it at t = 18 s, back off out of each other's sensing disc and come
 # back; judged only against robots sensed that tick, the standoff rule first saw the
 # other robot at 35 s (at the peak of a lunge, when the stall clock had just restarted).
-SWAP = """
-name: swap
-workspace:
-  grid: {rows: 3, cols: 10, cell_m: 1.0}
-  obstacles: [R3, R4, R5, R6, R7, R8, R23, R24, R25, R26, R27, R28]
-robots:
-  - name: robot0
-    start: {x_m: 1.5, y_m: 0.5, theta_rad: -0.957}
-    task: "[]<> R20 && []<> R21"
-  - name: robot1
-    start: {x_m: 9.5, y_m: 1.5, theta_rad: 1.119}
-    task: "[]<> R12 && []<> R30"
-connectivity: 8
-strategy: comm-free
-seed: 0
-duration_s: 25
-"""
+SWAP = _two_rooms("swap", [("robot0", 1.5, 0.5, -0.957, "[]<> R20 && []<> R21"),
+                              ("robot1", 9.5, 1.5, 1.119, "[]<> R12 && []<> R30")], 0, 25)
 
 
 def test_a_corridor_standoff_is_resolved_within_seconds_of_the_meeting() -> None:

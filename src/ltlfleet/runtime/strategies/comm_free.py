@@ -137,8 +137,11 @@ class CommFreeStrategy:
             mem = replace(memory, standoff=standoff)
             if refuge is not None and tracked:  # backing off: the plan waits (no replan)
                 return self._drive(ctx, obs, mem, tracked, refuge, None, [])
-            if refuge is not None:
-                cmd = nominal_command(obs.pose, ctx.centres[refuge], ctx.nominal, ctx.bounds)
+            if refuge is not None:  # through the shared edge where a wall cuts the line
+                goal = ctx.centres[refuge]
+                via = detour_point(ctx.workspace, obs.pose.point, obs.region, refuge, goal,
+                                   footprint_m=ctx.footprint_radius_m, margin_m=DETOUR_MARGIN_M)
+                cmd = nominal_command(obs.pose, via or goal, ctx.nominal, ctx.bounds)
                 mem = replace(mem, active=False, warm=None, last=None, tracked=(),
                               passing=frozenset())
                 return Decision(self._guard(ctx, obs, cmd), mem)

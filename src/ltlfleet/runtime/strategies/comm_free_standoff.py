@@ -57,6 +57,7 @@ class Standoff:
     refuge: int | None = None  # set while backing off or waiting in the refuge
     other: str = ""
     wait_until_s: float = -math.inf
+    step_s: float = -math.inf  # when the last region of the retreat route was entered
 
     @property
     def retreating(self) -> bool:
@@ -195,15 +196,21 @@ def retreat_target(
 ) -> tuple[Standoff, int | None]:
     """The region to drive to while backing off (None: the retreat is over, replan).
 
-    Regions of the route are dropped as they are entered; in the refuge the robot waits
+    Regions of the route are dropped as they are entered; a retreat that enters no
+    region of its route for :data:`WAIT_S` is given up (rooms-0001 of the eval: the
+    follower aimed at a refuge's centre through a wall, and the robot stood 110 s in
+    front of it waiting to get there); in the refuge the robot waits
     while the other robot is within :data:`RANGE_M` and ``in_the_way`` (of its plan), at
     most :data:`WAIT_S` after arriving.
     """
     route = s.retreat
     while route and obs.region == route[0]:
         route = route[1:]
-    s = replace(s, retreat=route)
+    if len(route) != len(s.retreat):
+        s = replace(s, retreat=route, step_s=obs.time_s)
     if route:
+        if obs.time_s - max(s.since_s, s.step_s) > WAIT_S:  # stuck on the way: give up
+            return Standoff(since_s=obs.time_s), None
         return s, route[0]
     if s.wait_until_s == math.inf:
         s = replace(s, wait_until_s=obs.time_s + WAIT_S)

@@ -278,3 +278,23 @@ def test_a_corridor_standoff_is_resolved_within_seconds_of_the_meeting() -> None
     gave = [e for e in res.events if e.kind == "conflict" and "standoff" in e.detail]
     assert gave, "nobody gave way in 10 s of standoff"  # before: the first at 35.2 s
     assert _count(res, "collision") == 0
+
+
+def test_a_retreat_that_enters_no_region_of_its_route_for_wait_s_is_given_up() -> None:
+    from ltlfleet.geometry import Pose
+    from ltlfleet.runtime.strategies.comm_free_standoff import WAIT_S, Standoff, retreat_target
+
+    class Obs:  # the fields retreat_target reads
+        def __init__(self, t: float, region: int) -> None:
+            self.time_s, self.region, self.robots = t, region, ()
+            self.pose = Pose(0.5, 0.5, 0.0)
+
+    s = Standoff(since_s=10.0, retreat=(2, 3), refuge=3, other="b", wait_until_s=math.inf)
+    s1, to = retreat_target(None, Obs(12.0, 1), s)  # type: ignore[arg-type]
+    assert to == 2 and s1.retreat == (2, 3)
+    s2, to = retreat_target(None, Obs(20.0, 2), s1)  # type: ignore[arg-type]
+    assert to == 3 and s2.step_s == 20.0  # a region entered: the clock restarts
+    s3, to = retreat_target(None, Obs(20.0 + WAIT_S - 0.1, 2), s2)  # type: ignore[arg-type]
+    assert to == 3
+    s4, to = retreat_target(None, Obs(20.0 + WAIT_S + 0.1, 2), s3)  # type: ignore[arg-type]
+    assert to is None and not s4.retreating  # stuck on the way (before: backing off forever)

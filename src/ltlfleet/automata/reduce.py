@@ -36,14 +36,7 @@ def simulation(aut: Tgba) -> list[int] | None:
     for q, es in enumerate(edges):
         for letters, _, _ in es:
             enabled[q] |= letters
-    rel = [0] * n
-    for q in range(n):
-        bits = 0
-        for r in range(n):
-            if not enabled[q] & ~enabled[r] and (q not in acc or r in acc):
-                bits |= 1 << r
-        rel[q] = bits
-    return _refine(edges, rel)
+    return _refine(edges, _initial_relation(enabled, acc, None))
 
 
 def reverse_simulation(aut: Tgba) -> list[int] | None:
@@ -68,16 +61,39 @@ def reverse_simulation(aut: Tgba) -> list[int] | None:
     for q, es in enumerate(back):
         for letters, _, _ in es:
             entering[q] |= letters
-    rel = [0] * n
-    for q in range(n):
-        bits = 0
-        for r in range(n):
-            if q == aut.initial and r != q:
-                continue
-            if not entering[q] & ~entering[r] and (q not in acc or r in acc):
-                bits |= 1 << r
-        rel[q] = bits
-    return _refine(back, rel)
+    return _refine(back, _initial_relation(entering, acc, aut.initial))
+
+
+def _initial_relation(enabled: list[int], acc: frozenset[int], initial: int | None) -> list[int]:
+    """Per state ``q``, the states ``r`` with ``enabled[q]`` included in ``enabled[r]``
+    and ``q`` accepting only if ``r`` is (and, with ``initial``, ``q`` initial only if
+    ``r`` is ``q``): the relation the refinement starts from.
+
+    States are grouped by their letter set, so the inclusions are tested once per pair
+    of distinct sets rather than per pair of states.
+    """
+    by_letters: dict[int, int] = {}
+    acc_bits = 0
+    for r, e in enumerate(enabled):
+        by_letters[e] = by_letters.get(e, 0) | 1 << r
+        if r in acc:
+            acc_bits |= 1 << r
+    above: dict[int, int] = {}
+    rel = []
+    for q, e in enumerate(enabled):
+        bits = above.get(e)
+        if bits is None:
+            bits = 0
+            for e2, b2 in by_letters.items():
+                if not e & ~e2:
+                    bits |= b2
+            above[e] = bits
+        if q in acc:
+            bits &= acc_bits
+        if q == initial:
+            bits &= 1 << q
+        rel.append(bits)
+    return rel
 
 
 def _refine(edges: tuple[tuple[EdgeT, ...], ...], rel: list[int]) -> list[int]:
@@ -162,11 +178,15 @@ def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True) -> Tgba:
     """Merge simulation-equivalent states and (forward relation) drop edges to little brothers."""
     n = aut.num_states
     rep = list(range(n))
-    for q in range(n):
-        for r in range(q):
-            if rel[q] >> r & 1 and rel[r] >> q & 1:
+    for q in range(1, n):
+        below = rel[q] & ((1 << q) - 1)  # the first r < q with q <= r <= q, if any
+        while below:
+            low = below & -below
+            r = low.bit_length() - 1
+            if rel[r] >> q & 1:
                 rep[q] = rep[r]
                 break
+            below ^= low
     members: dict[int, list[int]] = {}
     for q in range(n):
         members.setdefault(rep[q], []).append(q)

@@ -44,7 +44,10 @@ def merge_parallel(edges: list[EdgeT] | tuple[EdgeT, ...]) -> tuple[EdgeT, ...]:
     for letters, marks, dst in edges:
         if letters:
             key = (dst, marks)
-            acc[key] = acc.get(key, 0) | letters
+            old = acc.get(key)
+            acc[key] = letters if old is None else old | letters
+    if len(acc) == len(edges):  # nothing empty, nothing parallel: the edges as given
+        return edges if isinstance(edges, tuple) else tuple(edges)
     return tuple((lt, m, d) for (d, m), lt in acc.items())
 
 
@@ -64,38 +67,37 @@ def sccs(n: int, succ: list[list[int]]) -> list[int]:
     for root in range(n):
         if index[root] != -1:
             continue
-        work: list[tuple[int, int]] = [(root, 0)]
         index[root] = low[root] = counter
         counter += 1
         stack.append(root)
         on_stack[root] = True
+        work = [(root, iter(succ[root]))]
         while work:
-            v, i = work[-1]
-            if i < len(succ[v]):
-                work[-1] = (v, i + 1)
-                w = succ[v][i]
+            v, it = work[-1]
+            for w in it:
                 if index[w] == -1:
                     index[w] = low[w] = counter
                     counter += 1
                     stack.append(w)
                     on_stack[w] = True
-                    work.append((w, 0))
-                elif on_stack[w] and index[w] < low[v]:
+                    work.append((w, iter(succ[w])))
+                    break
+                if on_stack[w] and index[w] < low[v]:
                     low[v] = index[w]
-                continue
-            work.pop()
-            if work:
-                u = work[-1][0]
-                if low[v] < low[u]:
-                    low[u] = low[v]
-            if low[v] == index[v]:
-                while True:
-                    w = stack.pop()
-                    on_stack[w] = False
-                    comp[w] = ncomp
-                    if w == v:
-                        break
-                ncomp += 1
+            else:
+                work.pop()
+                if work:
+                    u = work[-1][0]
+                    if low[v] < low[u]:
+                        low[u] = low[v]
+                if low[v] == index[v]:
+                    while True:
+                        w = stack.pop()
+                        on_stack[w] = False
+                        comp[w] = ncomp
+                        if w == v:
+                            break
+                    ncomp += 1
     return comp
 
 

@@ -168,6 +168,7 @@ def _reduce_within_budget(candidates: list[Tgba], *, reverse: bool = True) -> li
     skipped when its work would exceed what is left of the budget.
     """
     out: list[Tgba] = []
+    done: dict[Tgba, Tgba] = {}  # variants often build the same automaton
     budget = spent = 0
     for c in sorted(candidates, key=_size):
         work = _size(c)[1] ** 2
@@ -176,7 +177,10 @@ def _reduce_within_budget(candidates: list[Tgba], *, reverse: bool = True) -> li
         elif spent + work > budget:
             continue
         spent += work if out else 0
-        out.append(reduce_simulation(c, reverse=reverse))
+        reduced = done.get(c)
+        if reduced is None:
+            reduced = done[c] = reduce_simulation(c, reverse=reverse)
+        out.append(reduced)
     return out
 
 

@@ -102,59 +102,93 @@ def _refine(edges: tuple[tuple[EdgeT, ...], ...], rel: list[int]) -> list[int]:
     The row of ``q`` depends only on the rows of its successors, which lie in its own
     SCC or in SCCs below it. SCCs are therefore refined bottom-up, each to its fixpoint
     before the next: a row is final once its SCC is done, and a broken pair re-queues
-    only predecessors inside the SCC (most states of a translated automaton are
+    only predecessors inside its SCC (most states of a translated automaton are
     transient, so most pairs are checked once, not again whenever a successor's row
-    shrinks). The worklist is one bit set per state ``q`` of the candidates ``r`` to
-    (re)check, so re-queueing is one integer operation per predecessor of ``q``.
+    shrinks). Per state ``q`` the worklist holds two bit sets of candidates ``r``: pairs
+    never checked (every edge of ``q`` is tested) and pairs to check again, for which
+    only the edges to the targets whose rows shrank since (``dirty``) are tested: the
+    other edges' covers are unchanged, so they still match.
     """
     n = len(edges)
-    pred: list[set[int]] = [set() for _ in range(n)]
-    pred_bits = [0] * n
-    for q, es in enumerate(edges):
-        for _, _, d in es:
-            pred[d].add(q)
-            pred_bits[d] |= 1 << q
-    comp = sccs(n, [[d for _, _, d in es] for es in edges])
+    full = [rel[q] & ~(1 << q) for q in range(n)]
+    if not any(full):
+        return rel
+    again = [0] * n
+    dirty = [0] * n
+    pred, pred_bits, by_dst = _graph(edges)
+    comp = sccs(n, [list(g) for g in by_dst])
     buckets: list[list[int]] = [[] for _ in range(max(comp, default=-1) + 1)]
     for q in range(n):
-        buckets[comp[q]].append(q)
-    pending = [rel[q] & ~(1 << q) for q in range(n)]
+        if full[q]:
+            buckets[comp[q]].append(q)
     memo: dict[tuple[int, int, int], int] = {}
-    for c, members in enumerate(buckets):  # successors' SCCs have smaller indices
-        active = [q for q in members if pending[q]]
+    for c, active in enumerate(buckets):  # successors' SCCs have smaller indices
         while active:
             q = active.pop()
-            while pending[q]:
-                bits = pending[q]
-                pending[q] = 0
-                while bits:
-                    low = bits & -bits
-                    bits ^= low
-                    if not rel[q] & low:
-                        continue
-                    r = low.bit_length() - 1
-                    if _matches(edges[q], r, edges[r], rel, memo):
-                        continue
-                    rel[q] &= ~low
-                    # pairs whose check used (q, r) must be checked again; predecessors
-                    # in SCCs above are still unchecked (their whole row is pending)
-                    for q0 in pred[q]:
-                        again = pred_bits[r] & rel[q0] & ~(1 << q0) & ~pending[q0]
-                        if again and comp[q0] == c:
-                            if not pending[q0] and q0 != q:
-                                active.append(q0)
-                            pending[q0] |= again
+            while full[q] or again[q]:
+                todo = ((full[q], edges[q]), (again[q] & ~full[q], _edges_to(by_dst[q], dirty[q])))
+                full[q] = again[q] = dirty[q] = 0
+                for bits, checks in todo:
+                    while bits:
+                        low = bits & -bits
+                        bits ^= low
+                        r = low.bit_length() - 1
+                        if not rel[q] & low or _matches(checks, r, edges[r], rel, memo):
+                            continue
+                        rel[q] &= ~low
+                        # pairs whose check used (q, r) must be checked again on their
+                        # edges to q; predecessors in SCCs above are not checked yet
+                        for q0 in pred[q]:
+                            hit = pred_bits[r] & rel[q0] & ~(1 << q0)
+                            if hit and comp[q0] == c:
+                                dirty[q0] |= 1 << q
+                                if not (full[q0] or again[q0]) and q0 != q:
+                                    active.append(q0)
+                                again[q0] |= hit
     return rel
 
 
+def _graph(
+    edges: tuple[tuple[EdgeT, ...], ...],
+) -> tuple[list[list[int]], list[int], list[dict[int, list[EdgeT]]]]:
+    """Predecessor lists and bit sets, and each state's edges grouped by target."""
+    n = len(edges)
+    pred: list[list[int]] = [[] for _ in range(n)]
+    pred_bits = [0] * n
+    by_dst: list[dict[int, list[EdgeT]]] = []
+    for q, es in enumerate(edges):
+        groups: dict[int, list[EdgeT]] = {}
+        for e in es:
+            d = e[2]
+            group = groups.get(d)
+            if group is None:
+                groups[d] = [e]
+                pred[d].append(q)
+                pred_bits[d] |= 1 << q
+            else:
+                group.append(e)
+        by_dst.append(groups)
+    return pred, pred_bits, by_dst
+
+
+def _edges_to(groups: dict[int, list[EdgeT]], targets: int) -> list[EdgeT]:
+    """The edges (grouped by target) whose target is in the bit set ``targets``."""
+    out: list[EdgeT] = []
+    while targets:
+        low = targets & -targets
+        targets ^= low
+        out += groups[low.bit_length() - 1]
+    return out
+
+
 def _matches(
-    qe: tuple[EdgeT, ...],
+    qe: tuple[EdgeT, ...] | list[EdgeT],
     r: int,
     re: tuple[EdgeT, ...],
     rel: list[int],
     memo: dict[tuple[int, int, int], int],
 ) -> bool:
-    """Whether every edge of ``q`` (``qe``) is matched by the edges ``re`` of ``r``.
+    """Whether every edge of ``qe`` (edges of some ``q``) is matched by the edges ``re`` of ``r``.
 
     ``memo`` caches, per (r, marks, simulators of the target), the letters on which
     ``r`` matches; a relation row only shrinks, so a changed row is a new key.
@@ -166,7 +200,7 @@ def _matches(
         if cover is None:
             cover = 0
             for l2, m2, d2 in re:
-                if m & ~m2 == 0 and dsim >> d2 & 1:
+                if dsim >> d2 & 1 and not m & ~m2:
                     cover |= l2
             memo[key] = cover
         if letters & ~cover:

@@ -132,10 +132,15 @@ def restrict(aut: Tgba, keep: list[bool]) -> Tgba:
             if keep[d] and d not in new:
                 new[d] = len(order)
                 order.append(d)
-    edges = tuple(
-        merge_parallel([(lt, m, new[d]) for lt, m, d in aut.edges[s] if d in new])
-        for s in order
-    )
+    if len(order) == aut.num_states and all(s == i for i, s in enumerate(order)):
+        edges = tuple(merge_parallel(es) for es in aut.edges)  # numbering unchanged
+        if aut.initial == 0 and all(a is b for a, b in zip(edges, aut.edges, strict=True)):
+            return aut
+    else:
+        edges = tuple(
+            merge_parallel([(lt, m, new[d]) for lt, m, d in aut.edges[s] if d in new])
+            for s in order
+        )
     acc = frozenset(new[s] for s in aut.accepting if s in new)
     return Tgba(aut.num_atoms, aut.num_sets, 0, edges, aut.state_based, acc)
 

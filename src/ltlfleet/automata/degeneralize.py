@@ -18,6 +18,7 @@ edge already carries. Three refinements keep the result small:
 from __future__ import annotations
 
 from collections import deque
+from dataclasses import dataclass
 
 from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, scc_info
 
@@ -79,30 +80,27 @@ def _drop_unavoidable(aut: Tgba, comp: list[int], c: int, relevant: int) -> int:
     return relevant
 
 
-def has_levels(aut: Tgba) -> bool:
-    """Whether some accepting SCC needs levels (else the entry level does not matter)."""
-    comp, marks, cyclic = scc_info(aut)
-    inter = [aut.all_sets] * len(marks)
-    for s, es in enumerate(aut.edges):
-        for _, m, d in es:
-            if comp[d] == comp[s]:
-                inter[comp[s]] &= m
-    return any(
-        cyclic[c] and marks[c] == aut.all_sets and inter[c] != aut.all_sets
-        for c in range(len(marks))
-    )
+@dataclass(frozen=True, slots=True)
+class Levels:
+    """What degeneralization needs of a TGBA's SCCs, independent of entry mode and order.
 
-
-def degeneralize(
-    aut: Tgba, *, entry: str = "top", rank: tuple[int, ...] | None = None
-) -> Tgba:
-    """A state-based Büchi automaton with the language of ``aut`` (one acceptance mark).
-
-    ``entry`` picks the level at which a run enters an accepting SCC the first time:
-    ``"top"`` (the accepting copy), ``"advance"`` (level 0 advanced over the marks of
-    the entering edge) or ``"zero"``. All are correct; which is smallest varies.
-    ``rank`` orders the acceptance sets in the levels (default: by index).
+    ``relevant[c]`` is None for an SCC that is not accepting, else the bit set of the
+    acceptance sets that need a level in it (0: every state accepting); ``needs_levels``
+    is whether some accepting SCC's internal edges miss a set (else the entry level
+    cannot matter).
     """
+
+    comp: tuple[int, ...]
+    relevant: tuple[int | None, ...]
+    needs_levels: bool
+
+    def orders(self, rank: tuple[int, ...] | None) -> tuple[tuple[int, ...] | None, ...]:
+        """Per SCC, the level order for ``rank`` (None: not accepting)."""
+        return tuple(None if r is None else tuple(_order(r, rank)) for r in self.relevant)
+
+
+def levels(aut: Tgba) -> Levels:
+    """The SCC analysis of :func:`degeneralize`, to share between its variants."""
     comp, marks, cyclic = scc_info(aut)
     ncomp = len(marks)
     inter = [aut.all_sets] * ncomp
@@ -118,16 +116,41 @@ def degeneralize(
                     if m >> i & 1:
                         carriers[c][i] |= 1 << index
             index += 1
-    # Per SCC: None = not accepting, [] = every state accepting, else the level order.
-    orders: list[list[int] | None] = []
+    relevant: list[int | None] = []
+    needs = False
     for c in range(ncomp):
         if not cyclic[c] or marks[c] != aut.all_sets:
-            orders.append(None)
-        else:
-            relevant = _drop_implied(aut.all_sets & ~inter[c], carriers[c])
-            relevant = _drop_unavoidable(aut, comp, c, relevant)
-            orders.append(_order(relevant, rank))
+            relevant.append(None)
+            continue
+        needs = needs or inter[c] != aut.all_sets
+        rel = _drop_implied(aut.all_sets & ~inter[c], carriers[c])
+        relevant.append(_drop_unavoidable(aut, comp, c, rel))
+    return Levels(tuple(comp), tuple(relevant), needs)
 
+
+def has_levels(aut: Tgba) -> bool:
+    """Whether some accepting SCC needs levels (else the entry level does not matter)."""
+    return levels(aut).needs_levels
+
+
+def degeneralize(
+    aut: Tgba,
+    *,
+    entry: str = "top",
+    rank: tuple[int, ...] | None = None,
+    prepared: Levels | None = None,
+) -> Tgba:
+    """A state-based Büchi automaton with the language of ``aut`` (one acceptance mark).
+
+    ``entry`` picks the level at which a run enters an accepting SCC the first time:
+    ``"top"`` (the accepting copy), ``"advance"`` (level 0 advanced over the marks of
+    the entering edge) or ``"zero"``. All are correct; which is smallest varies.
+    ``rank`` orders the acceptance sets in the levels (default: by index).
+    ``prepared`` is ``levels(aut)`` when the caller has it already.
+    """
+    lv = levels(aut) if prepared is None else prepared
+    comp = lv.comp
+    orders = lv.orders(rank)
     ids: dict[tuple[int, int], int] = {}
     first_copy: dict[int, int] = {}
     pairs: list[tuple[int, int]] = []

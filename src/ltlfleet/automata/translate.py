@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 from ltlfleet.automata.abstract import abstract, concretize
 from ltlfleet.automata.buchi import Buchi, Edge
-from ltlfleet.automata.degeneralize import degeneralize, has_levels
+from ltlfleet.automata.degeneralize import degeneralize, levels
 from ltlfleet.automata.fairness import gf_conjunction
 from ltlfleet.automata.letters import LetterSpace, exclusive_letters
 from ltlfleet.automata.normal import fold_weak_untils, mk_and, mk_or, nnf
@@ -212,9 +212,12 @@ COMPRESS_ATOMS = 9
 TRIVIAL_CHECK_SIZE = 40
 
 
-def _empty(h: Formula, ab: Alphabet) -> bool:
-    """Whether the NNF formula ``h`` is unsatisfiable (its tableau has no accepting cycle)."""
-    builder = Builder(ab.atoms, space=ab.space, budgets=ab.budgets)
+def _empty(h: Formula, ab: Alphabet, builder: Builder) -> bool:
+    """Whether the NNF formula ``h`` is unsatisfiable (its tableau has no accepting cycle).
+
+    ``builder`` may be shared by the checks of one formula: its promise numbering then
+    spans them all, which renames acceptance sets but decides emptiness the same way.
+    """
     tgba = build_tgba(h, ab.atoms, or_states=False, max_states=64, builder=builder)
     if tgba is None:
         return False
@@ -230,7 +233,8 @@ def _drop_trivial(g: Formula, ab: Alphabet) -> Formula:
     """
     if g.size() > TRIVIAL_CHECK_SIZE or g.is_propositional():
         return g
-    if g.op is Op.OR and _empty(nnf(g, True), ab):
+    builder = Builder(ab.atoms, space=ab.space, budgets=ab.budgets)
+    if g.op is Op.OR and _empty(nnf(g, True), ab, builder):
         return TRUE
     if g.op not in (Op.AND, Op.OR):
         return g
@@ -242,7 +246,7 @@ def _drop_trivial(g: Formula, ab: Alphabet) -> Formula:
         rest = [k for k in kept if k is not c]
         # a conjunct is redundant if rest & !c is unsatisfiable, a disjunct if c & !rest is
         negated = [nnf(c, True), *rest] if conj else [c, *(nnf(k, True) for k in rest)]
-        if _empty(mk_and(*negated), ab):
+        if _empty(mk_and(*negated), ab, builder):
             kept = rest
     if not kept:
         return TRUE if conj else FALSE
@@ -299,15 +303,23 @@ def _translate(f: Formula, ab: Alphabet, *, simplify: bool) -> Buchi:
     tgbas, blocks = _reduced_tgbas(f, ab, simplify=simplify)
     for tgba in tgbas:
         candidates: list[Tgba] = []
+        lv = levels(tgba)
         variants: list[tuple[str, tuple[int, ...] | None]] = [("top", None)]
-        if has_levels(tgba):
+        if lv.needs_levels:
             variants.append(("advance", None))
             if 2 <= tgba.num_sets <= MAX_ORDERS_SETS:
                 for perm in itertools.permutations(range(tgba.num_sets)):
                     if list(perm) != sorted(perm):
                         variants += [("top", perm), ("advance", perm)]
+        built: set[tuple[str, object]] = set()
         for entry, rank in variants:
-            ba = prune_useless(degeneralize(tgba, entry=entry, rank=rank))
+            # orders that agree on every SCC build the same automaton: build it once
+            # (a repeat would only be dropped below as equal to an earlier candidate)
+            key = (entry, lv.orders(rank))
+            if rank is not None and key in built:
+                continue
+            built.add(key)
+            ba = prune_useless(degeneralize(tgba, entry=entry, rank=rank, prepared=lv))
             # the default order always competes; of the others, the smallest few
             if rank is None and all(ba != o for o in finalists):
                 finalists.append(ba)

@@ -60,6 +60,7 @@ class Builder:
         self.promise_ids: dict[Formula, int] = {}
         self.exp_memo: dict[Formula, list[Term]] = {}
         self.state_memo: dict[frozenset[Formula], list[Term]] = {}
+        self.prefix_memo: dict[tuple[Formula, ...], list[Term]] = {}
         self.full = self.space.full
 
     def promise(self, f: Formula) -> int:
@@ -159,16 +160,14 @@ class Builder:
         # With disjoint promises and obligations, a pair dominates another only if both
         # of its halves do, and dominated halves share no letters: nothing to prune.
         px = py = 0
-        nx: set[Formula] = set()
-        ny: set[Formula] = set()
-        for _, p, n in xs:
+        for _, p, _ in xs:
             px |= p
-            nx |= n
-        for _, p, n in ys:
+        for _, p, _ in ys:
             py |= p
-            ny |= n
-        if not px & py and nx.isdisjoint(ny):
-            return out
+        if not px & py:
+            ny: set[Formula] = set().union(*(n for _, _, n in ys))
+            if all(ny.isdisjoint(n) for _, _, n in xs):
+                return out
         return simplify_terms(out)
 
     def expand_state(self, state: frozenset[Formula]) -> list[Term]:
@@ -178,9 +177,15 @@ class Builder:
         return hit
 
     def _expand_state(self, state: frozenset[Formula]) -> list[Term]:
+        # states share conjuncts: the product of each sorted prefix is kept (read-only)
         terms = [(self.full, 0, _EMPTY)]
+        prefix: tuple[Formula, ...] = ()
         for c in sorted(state, key=lambda g: g.key):
-            terms = self.product(terms, self.expand(c))
+            prefix = (*prefix, c)
+            hit = self.prefix_memo.get(prefix)
+            if hit is None:
+                hit = self.prefix_memo[prefix] = self.product(terms, self.expand(c))
+            terms = hit
             if not terms:
                 break
         return terms

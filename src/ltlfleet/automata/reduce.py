@@ -224,13 +224,17 @@ def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True) -> Tgba:
     members: dict[int, list[int]] = {}
     for q in range(n):
         members.setdefault(rep[q], []).append(q)
+    merging = len(members) < n
     new_edges: list[tuple[EdgeT, ...]] = []
     for q in range(n):
         if rep[q] != q:
             new_edges.append(())
             continue
-        joined = [(lt, m, rep[d]) for p in members[q] for lt, m, d in aut.edges[p]]
-        merged = merge_parallel(joined)
+        if merging:
+            joined = [(lt, m, rep[d]) for p in members[q] for lt, m, d in aut.edges[p]]
+            merged = merge_parallel(joined)
+        else:
+            merged = merge_parallel(aut.edges[q])
         new_edges.append(_prune_brothers(merged, rel, aut.all_sets) if brothers else merged)
     keep_edges = tuple(new_edges)
     acc = frozenset(rep[q] for q in aut.accepting)
@@ -239,11 +243,17 @@ def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True) -> Tgba:
 
 
 def _prune_brothers(es: tuple[EdgeT, ...], rel: list[int], all_sets: int) -> tuple[EdgeT, ...]:
-    """Remove from each edge the letters of edges to simulating targets with more marks."""
+    """Remove from each edge the letters of edges to simulating targets with more marks.
+
+    Returns ``es`` itself when nothing is removed.
+    """
+    if len(es) < 2:
+        return es
     by_dst: dict[int, dict[int, int]] = {}
     for letters, m, d in es:
         by_dst.setdefault(d, {})[m] = letters
     out: list[EdgeT] = []
+    changed = False
     for letters, m, d in es:
         cover = 0
         for d2, group in by_dst.items():
@@ -269,7 +279,10 @@ def _prune_brothers(es: tuple[EdgeT, ...], rel: list[int], all_sets: int) -> tup
         rest = letters & ~cover
         if rest:
             out.append((rest, m, d))
-    return tuple(out)
+            changed = changed or rest != letters
+        else:
+            changed = True
+    return tuple(out) if changed else es
 
 
 def reduce_simulation(aut: Tgba, rounds: int = 4, *, reverse: bool = True) -> Tgba:

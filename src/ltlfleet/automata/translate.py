@@ -26,7 +26,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from ltlfleet.automata.abstract import abstract, concretize
-from ltlfleet.automata.buchi import Buchi, Edge
+from ltlfleet.automata.buchi import Buchi, Edge, Guard
 from ltlfleet.automata.degeneralize import degeneralize, levels
 from ltlfleet.automata.fairness import gf_conjunction
 from ltlfleet.automata.letters import LetterSpace, exclusive_letters
@@ -363,11 +363,16 @@ def to_buchi(
     if not aut.state_based:
         raise ValueError("to_buchi needs a state-based automaton; degeneralize first")
     space = LetterSpace(len(atoms)) if space is None else space
+    guards: dict[int, Guard] = {}  # many edges share a letter set: one cover each
+
+    def guard(letters: int) -> Guard:
+        g = guards.get(letters)
+        if g is None:
+            g = guards[letters] = space.to_guard(letters)
+        return g
+
     edges = tuple(
-        tuple(
-            Edge(space.to_guard(letters), dst)
-            for letters, _, dst in sorted(es, key=lambda e: e[2])
-        )
+        tuple(Edge(guard(letters), dst) for letters, _, dst in sorted(es, key=lambda e: e[2]))
         for es in aut.edges
     )
     return Buchi(atoms, frozenset({aut.initial}), aut.accepting, edges, name)

@@ -22,10 +22,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from support.crosscheck import formula_stream
-
 from ltlfleet.automata import to_hoa, translate
 from ltlfleet.logic import Formula, Not
+from support.crosscheck import formula_stream
 
 
 def dump(f: Formula, i: int) -> list[str]:

@@ -34,6 +34,7 @@ from ltlfleet.automata.normal import fold_weak_untils, mk_and, mk_or, nnf
 from ltlfleet.automata.reduce import merge_initial, reduce_simulation
 from ltlfleet.automata.tableau import Builder, build_tgba
 from ltlfleet.automata.tgba import Tgba, compress, letter_blocks, prune_useless, unpack
+from ltlfleet.automata.witness import constant_letters
 from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
 from ltlfleet.logic.formula import FALSE, TRUE, Formula, Op
 from ltlfleet.logic.implication import is_eventual, is_universal
@@ -218,6 +219,9 @@ def _empty(h: Formula, ab: Alphabet, builder: Builder) -> bool:
     ``builder`` may be shared by the checks of one formula: its promise numbering then
     spans them all, which renames acceptance sets but decides emptiness the same way.
     """
+    index = {a: i for i, a in enumerate(ab.atoms)}
+    if constant_letters(h, ab.space, index):
+        return False  # satisfied by a constant word: no tableau needed
     tgba = build_tgba(h, ab.atoms, or_states=False, max_states=64, builder=builder)
     if tgba is None:
         return False

@@ -246,6 +246,8 @@ MAX_PROMISE_SETS = 16
 
 def _antichain(sets: list[frozenset[Formula]]) -> State:
     """The disjunction of ``sets`` without disjuncts that imply another one (supersets)."""
+    if len(sets) == 1:
+        return frozenset(sets)
     uniq = sorted(set(sets), key=len)
     keep: list[frozenset[Formula]] = []
     for s in uniq:

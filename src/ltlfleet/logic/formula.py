@@ -9,6 +9,7 @@ rewriting: constant folding and the temporal laws live in :mod:`ltlfleet.logic.s
 
 from __future__ import annotations
 
+import zlib
 from collections.abc import Iterable, Iterator
 from typing import Any, ClassVar
 
@@ -40,6 +41,18 @@ __all__ = [
 ]
 
 
+def _stable_hash(op: Op, children: tuple[Formula, ...], name: str | None) -> int:
+    """A node's hash, the same in every process.
+
+    Sets of formulas are iterated in the translator, so their order (hence which of
+    several equally small automata comes out) follows the hashes; ``hash(None)`` (an
+    address in CPython 3.11) and string hashes (``PYTHONHASHSEED``) differ from one
+    process to the next, integers and tuples of integers do not.
+    """
+    label = zlib.crc32(f"{op.value}:{name or ''}".encode())
+    return hash((label, *(c._hash for c in children)))
+
+
 class Formula:
     """One LTL node. Compare with ``==`` (identity) and use as a dict key freely."""
 
@@ -63,7 +76,7 @@ class Formula:
             object.__setattr__(node, "children", children)
             object.__setattr__(node, "name", name)
             object.__setattr__(node, "key", _canonical_key(op, children, name))
-            object.__setattr__(node, "_hash", hash(ident))
+            object.__setattr__(node, "_hash", _stable_hash(op, children, name))
             cls._table[ident] = node
         return node
 

@@ -145,6 +145,20 @@ def safe_motion(
     return True
 
 
+def clear_of_paths(
+    p: Point, t_s: float, others: Sequence[MovingDisc], reach_m: float, horizon_s: float
+) -> bool:
+    """Whether a robot standing at ``p`` from time ``t_s`` is out of the way of every disc:
+    each one's constant-velocity path over ``[t_s, t_s + horizon_s]`` keeps ``reach_m``
+    plus its radius from ``p`` (the leaf test of a tree that gives way to people)."""
+    for o in others:
+        a, b = o.centre_at(t_s), o.centre_at(t_s + horizon_s)
+        d = point_segment_distance(p.x_m, p.y_m, a.x_m, a.y_m, b.x_m, b.y_m)
+        if d < reach_m + o.radius_m:
+            return False
+    return True
+
+
 def _grid_walk(g: GridLayout, a: Point, b: Point) -> list[int | None] | None:
     """Cells entered by the segment a -> b in order (exact, half-open cells), or None.
 

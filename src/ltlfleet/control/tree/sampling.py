@@ -25,7 +25,17 @@ an accepted node leaves the sensing disc ``B(p_i, R_i)``; that node is the leaf
    that already stands closer, no loss of the clearance it has); the arc must also
    stay inside the workspace;
 7. ``safeMotion``: footprint + ``R_safe`` from every sensed robot and person;
-8. stop when an accepted node leaves ``B(p_i, R_i)`` and is not in a conflict region.
+8. stop when an accepted node leaves ``B(p_i, R_i)`` and is not in a conflict region;
+   or, when the tree *gives way* to people (``TreeContext.give_way``: the conflict is
+   with people only), at the first accepted node -- the root included -- where the
+   robot, standing, is out of every such person's predicted path
+   (:func:`~ltlfleet.control.tree.checks.clear_of_paths`).
+
+Giving way to people is a deviation from the listing, on purpose: a person does not
+take part in the exchange, so leaving B(p_i, R_i) and the conflict regions (which, with
+1-2 m regions, means backing out of the room or hall the person walks through) does not
+resolve the conflict any better than stepping out of the person's way; it cost robots
+of the ``rooms`` and ``crowd`` families most of their time (docs/coordination.md).
 
 Deviation from the listing, on purpose: the paper's line 12 tests ``xi_r`` even when
 it was rejected in lines 7-11; we only return accepted nodes as the leaf (a rejected
@@ -45,6 +55,7 @@ import numpy as np
 
 from ltlfleet.control.tree.checks import (
     arc_sagitta,
+    clear_of_paths,
     is_obstacles_free,
     point_shape_distance,
     regions_entered,
@@ -77,6 +88,9 @@ class TreeContext:
     footprint_m: float
     conflict_regions: frozenset[int] = frozenset()
     sensed: tuple[MovingDisc, ...] = ()
+    give_way: tuple[MovingDisc, ...] = ()  # people to step out of the way of (see line 8)
+    give_way_reach_m: float = 0.0  # ... kept between their path and the robot's centre
+    give_way_horizon_s: float = 0.0  # ... over this much of their predicted path
 
 
 @dataclass(frozen=True, slots=True)
@@ -249,6 +263,8 @@ def grow_local_tree(
     ys = np.empty(cap)
     xs[0], ys[0] = start.x_m, start.y_m
     nodes: list[TreeNode] = [TreeNode(start, -1, Command(), root_region, buchi, (), 0.0)]
+    if ctx.give_way and _is_leaf(ctx, nodes[0], r_sense, start):  # already out of the way
+        return LocalTreeResult(tuple(nodes), 0, 0)
     draws = rng.random((prm.max_samples, 3))
     counts = {"empty_buchi": 0, "infinite_potential": 0, "outside": 0, "obstacle": 0, "unsafe": 0}
     for k in range(prm.max_samples):
@@ -290,10 +306,19 @@ def grow_local_tree(
             TreeNode(sol.pose, near_idx, sol.command, edge.region, edge.buchi, edge.entered, t_end)
         )
         xs[m], ys[m] = sol.pose.x_m, sol.pose.y_m
-        outside = math.hypot(sol.pose.x_m - start.x_m, sol.pose.y_m - start.y_m) > r_sense
-        if outside and edge.region not in ctx.conflict_regions:
+        if _is_leaf(ctx, nodes[m], r_sense, start):
             return LocalTreeResult(tuple(nodes), m, k + 1, RejectCounts(**counts))
     return LocalTreeResult(tuple(nodes), None, prm.max_samples, RejectCounts(**counts))
+
+
+def _is_leaf(ctx: TreeContext, node: TreeNode, r_sense: float, start: Pose) -> bool:
+    """Line 8: out of the sensing disc and the conflict regions; when giving way to
+    people, out of their predicted paths instead."""
+    if ctx.give_way:
+        return clear_of_paths(node.pose.point, node.time_s, ctx.give_way,
+                              ctx.give_way_reach_m, ctx.give_way_horizon_s)
+    outside = node.pose.point.distance_to(start.point) > r_sense
+    return outside and node.region not in ctx.conflict_regions
 
 
 def branch_poses(result: LocalTreeResult) -> tuple[Pose, ...]:

@@ -50,18 +50,23 @@ from typing import Literal
 import numpy as np
 
 from ltlfleet.control.nominal import PlanProgress, nominal_command, start_progress
-from ltlfleet.control.tree.sampling import LocalTreeResult, TreeContext, grow_local_tree
+from ltlfleet.control.tree.sampling import LocalTreeResult, grow_local_tree
 from ltlfleet.control.tree.steering import end_pose
 from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts
-from ltlfleet.coordination.motion import detour_point, safety_stop, upcoming_regions, wall_stop
+from ltlfleet.coordination.motion import detour_point, upcoming_regions
 from ltlfleet.coordination.progress import remaining_plan_cost_m
 from ltlfleet.dynamics import Command
-from ltlfleet.errors import InfeasibleTaskError
-from ltlfleet.geometry import MovingDisc, Point, Pose
-from ltlfleet.planning import Plan, optimal_plan
+from ltlfleet.geometry import Point, Pose
+from ltlfleet.planning import Plan
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation, Outgoing
 from ltlfleet.runtime.strategies import local_comm_exchange as exchange
 from ltlfleet.runtime.strategies.local_comm_exchange import CHANNEL
+from ltlfleet.runtime.strategies.local_comm_motion import (
+    conflict_regions,
+    guard,
+    replan,
+    tree_context,
+)
 from ltlfleet.runtime.strategies.nominal import lost_event, task_lost
 from ltlfleet.sim.events import TREE_NO_LEAF
 from ltlfleet.transport import codec
@@ -74,6 +79,7 @@ _OFF_BRANCH_M = 0.05  # abandon a branch when this far from where replay puts us
 _PAUSE_LIMIT_S = 3.0  # abandon a branch whose replay the safety stop paused this long
 _VIA_MARGIN_M = 0.03  # extra clearance asked of the straight line from a leaf to the plan
 _VIA_REACHED_M = 0.1  # the region-centre detour counts as done within this
+_PEOPLE_WAIT_S = 8.0  # let walkers pass this long, then plan round their regions
 
 
 @dataclass(frozen=True, slots=True)
@@ -107,10 +113,6 @@ class LocalCommMemory:
     via: Point | None = None
     lost: bool = False  # the task was lost (a trap state) last tick: holding still
     people_only: bool = False  # the branch yields to people only (no robot)
-
-
-def _sensed(obs: Observation) -> tuple[MovingDisc, ...]:
-    return tuple(d.disc for d in (*obs.robots, *obs.people))
 
 
 @dataclass(frozen=True, slots=True)
@@ -174,7 +176,7 @@ class LocalCommStrategy:
         events: tuple[Event, ...],
     ) -> Decision[LocalCommMemory]:
         if plan is None and progress.deviated:
-            plan = self._replan(ctx, obs.region, obs.buchi, frozenset())  # type: ignore[arg-type]
+            plan = replan(ctx, obs.region, obs.buchi, frozenset())  # type: ignore[arg-type]
             if plan is not None:
                 progress = start_progress(plan, obs.region)  # type: ignore[arg-type]
                 events = (*events, Event("deviation", "off route: replanned"))
@@ -197,7 +199,7 @@ class LocalCommStrategy:
         mem = replace(mem, mode="plan", yielding_to=frozenset(), waiting=False)
         goal = mem.via if mem.via is not None else ctx.centres[progress.target]
         want = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds)
-        cmd = self._guard(ctx, obs, want)
+        cmd = guard(ctx, obs, want)
         blocked = mem.blocked_s + ctx.dt_s if cmd != want else 0.0
         mem = replace(mem, blocked_s=blocked)
         if blocked >= ctx.local_comm.block_timeout_s:
@@ -232,8 +234,7 @@ class LocalCommStrategy:
         higher: list[Conflict], events: tuple[Event, ...],
     ) -> Decision[LocalCommMemory]:
         """Run Algorithm 1 around the higher-priority trajectories, then the global replan."""
-        ws = ctx.workspace
-        o_conf = frozenset(ws.index_of(r) for c in higher for r in c.regions if ws.has_region(r))
+        o_conf = conflict_regions(ctx, higher)
         others = frozenset(c.other for c in higher)
         new = others - mem.yielding_to
         evs = list(events)
@@ -241,14 +242,14 @@ class LocalCommStrategy:
             common = sorted({r for c in higher for r in c.regions})
             who = ",".join(sorted(others))
             evs.append(Event("conflict", f"yield to {who} in {','.join(common)}"))
-        tree_ctx = TreeContext(
-            ws, ctx.task, ctx.bounds, ctx.local_comm, ctx.sensing_radius_m,
-            ctx.footprint_radius_m, o_conf, _sensed(obs),
-        )
+        people_only = all(c.message.potential_m == -math.inf for c in higher)
+        tree_ctx = tree_context(ctx, obs, o_conf, higher if people_only else [])
         rng = np.random.default_rng([ctx.seed, ctx.index, mem.trees])
         res = grow_local_tree(obs.pose, obs.buchi, tree_ctx, rng)
         mem = replace(mem, trees=mem.trees + 1, yielding_to=mem.yielding_to | others,
-                      people_only=all(c.message.potential_m == -math.inf for c in higher))
+                      people_only=people_only)
+        if res.found and len(res.branch) == 1:  # out of the walkers' way already
+            return self._stand_clear(ctx, obs, mem, tuple(evs))
         if not res.found:
             rj = res.rejected
             why = (f"buchi {rj.empty_buchi}, potential {rj.infinite_potential}, "
@@ -266,12 +267,12 @@ class LocalCommStrategy:
     ) -> Decision[LocalCommMemory]:
         nodes = res.branch_nodes
         leaf = nodes[-1]
-        pending = self._replan(ctx, leaf.region, leaf.buchi, o_conf)
+        pending = replan(ctx, leaf.region, leaf.buchi, o_conf)
         steps = tuple(BranchStep(a.pose, b.command) for a, b in itertools.pairwise(nodes))
         mem = replace(mem, mode="local", branch=steps, branch_start_s=obs.time_s,
                       pending=pending, blocked=o_conf, waiting=False, paused_s=0.0)
         path = [n.pose.point for n in nodes[1:]]
-        cmd = self._guard(ctx, obs, steps[0].command)
+        cmd = guard(ctx, obs, steps[0].command)
         if cmd != steps[0].command:
             mem = replace(mem, branch_start_s=obs.time_s + ctx.dt_s)
             cmd = _STOP
@@ -293,7 +294,7 @@ class LocalCommStrategy:
             mem = replace(mem, mode="hold", hold_until_s=obs.time_s, branch=(), waiting=False)
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, (ev,))
         path = self._branch_path(mem, k, tau)
-        cmd = self._guard(ctx, obs, step.command)
+        cmd = guard(ctx, obs, step.command)
         if cmd != step.command:  # someone is in the way: pause the replay, keep the branch
             paused = mem.paused_s + ctx.dt_s
             if paused >= _PAUSE_LIMIT_S:  # the branch is stale: grow a new tree now
@@ -312,14 +313,15 @@ class LocalCommStrategy:
         assert region is not None
         plan = mem.pending
         if mem.people_only:  # a walker moves on: its regions stay open if it is out of the way
-            free = self._replan(ctx, region, obs.buchi, frozenset())
+            free = replan(ctx, region, obs.buchi, frozenset())
             cand = None if free is None else self._trajectory(
                 ctx, obs, self._plan_path(ctx, start_progress(free, region)), mem, "plan")
-            if cand is not None and not exchange.people_in_the_way(ctx, obs, cand) \
-                    and not exchange.outranking(ctx, cand, mem.last_sent, received):
+            if cand is not None and not exchange.outranking(ctx, cand, mem.last_sent, received):
+                if exchange.people_in_the_way(ctx, obs, cand):  # out of their way: let them pass
+                    return self._stand_clear(ctx, obs, replace(mem, branch=(), pending=None), ())
                 plan = free
         if plan is None or plan.start != region:
-            plan = self._replan(ctx, region, obs.buchi, mem.blocked)
+            plan = replan(ctx, region, obs.buchi, mem.blocked)
         mem = replace(mem, branch=(), pending=None)
         if plan is None:  # the only way on is through the conflict: wait at the leaf
             ev = Event("hold", "plan around the conflict infeasible: waiting for it to clear")
@@ -340,39 +342,38 @@ class LocalCommStrategy:
             return self._yield(ctx, obs, mem, higher, ())
         if obs.time_s < mem.hold_until_s:
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
-        plan = self._replan(ctx, region, obs.buchi, frozenset())
+        plan = replan(ctx, region, obs.buchi, frozenset())
         if plan is None:
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         progress = start_progress(plan, region)
         cand = self._trajectory(ctx, obs, self._plan_path(ctx, progress), mem, "plan")
-        if mem.waiting and (exchange.outranking(ctx, cand, mem.last_sent, received)
-                            or exchange.people_in_the_way(ctx, obs, cand)):
-            return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
+        if mem.waiting:
+            robots = exchange.outranking(ctx, cand, mem.last_sent, received)
+            people = exchange.people_in_the_way(ctx, obs, cand)
+            if people and not robots and mem.people_only:
+                if obs.time_s - mem.hold_until_s < _PEOPLE_WAIT_S:  # stay (or step) clear
+                    return self._yield(ctx, obs, mem, people, ())
+                plan = replan(ctx, region, obs.buchi, conflict_regions(ctx, people)) or plan
+                progress = start_progress(plan, region)  # long wait: go round them
+            elif robots or people:
+                return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         mem = replace(mem, mode="plan", waiting=False)
         return self._follow_plan(ctx, obs, mem, received, progress, plan, ())
 
+    def _stand_clear(
+        self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory,
+        events: tuple[Event, ...],
+    ) -> Decision[LocalCommMemory]:
+        """Out of the walkers' predicted paths: wait where it stands for them to pass
+        (``hold_until_s`` keeps when the wait began; :meth:`_hold` ends it)."""
+        if not mem.waiting:
+            events = (*events, Event("hold", "out of the walkers' way: letting them pass"))
+        since = mem.hold_until_s if mem.waiting else obs.time_s
+        mem = replace(mem, mode="hold", waiting=True, hold_until_s=since, branch=(),
+                      pending=None)
+        return self._finish(ctx, obs, mem, _STOP, [], "hold", None, events)
+
     # ------------------------------------------------------------------ helpers
-
-    @staticmethod
-    def _replan(
-        ctx: AgentContext, region: int, buchi: frozenset[int], blocked: frozenset[int]
-    ) -> Plan | None:
-        try:
-            return optimal_plan(ctx.task, region, buchi, gamma=ctx.gamma, blocked=blocked,
-                                robot=ctx.name)
-        except InfeasibleTaskError:
-            return None
-
-    @staticmethod
-    def _guard(ctx: AgentContext, obs: Observation, cmd: Command) -> Command:
-        """The safety stop (:func:`~ltlfleet.coordination.motion.safety_stop`) over tau_s,
-        then the wall check of the next tick (:func:`~ltlfleet.coordination.motion.wall_stop`)."""
-        cmd = safety_stop(
-            obs.pose, cmd, _sensed(obs), footprint_m=ctx.footprint_radius_m,
-            gap_m=ctx.local_comm.stop_distance_m, horizon_s=ctx.local_comm.tau_s, dt_s=ctx.dt_s,
-        )
-        return wall_stop(ctx.workspace, obs.pose, cmd, footprint_m=ctx.footprint_radius_m,
-                         dt_s=ctx.dt_s)
 
     def _finish(
         self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory, cmd: Command,

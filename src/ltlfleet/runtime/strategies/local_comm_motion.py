@@ -1,0 +1,69 @@
+"""What ``local-comm`` hands to Algorithm 1, the global replan and the safety stop.
+
+Helpers of :mod:`ltlfleet.runtime.strategies.local_comm` (kept apart so that module stays
+one concept): O_conf from conflicts, the tree's inputs (giving way to people,
+docs/coordination.md), the replan that returns None when infeasible, and the guard
+every command passes.
+"""
+
+from __future__ import annotations
+
+from ltlfleet.control.tree.sampling import TreeContext
+from ltlfleet.coordination import Conflict
+from ltlfleet.coordination.motion import safety_stop, wall_stop
+from ltlfleet.dynamics import Command
+from ltlfleet.errors import InfeasibleTaskError
+from ltlfleet.geometry import MovingDisc
+from ltlfleet.planning import Plan, optimal_plan
+from ltlfleet.runtime.strategies import AgentContext, Observation
+from ltlfleet.runtime.strategies.local_comm_exchange import PERSON_HORIZON_S
+
+__all__ = ["conflict_regions", "guard", "replan", "sensed", "tree_context"]
+
+
+def sensed(obs: Observation) -> tuple[MovingDisc, ...]:
+    """Every sensed robot and person, as discs."""
+    return tuple(d.disc for d in (*obs.robots, *obs.people))
+
+
+def conflict_regions(ctx: AgentContext, conflicts: list[Conflict]) -> frozenset[int]:
+    """O_conf: the conflicts' regions, as indices."""
+    ws = ctx.workspace
+    return frozenset(ws.index_of(r) for c in conflicts for r in c.regions if ws.has_region(r))
+
+
+def tree_context(
+    ctx: AgentContext, obs: Observation, o_conf: frozenset[int], people: list[Conflict]
+) -> TreeContext:
+    """Algorithm 1's inputs; with ``people`` (a yield to people only) the tree gives way:
+    its leaf is where the robot stands out of their predicted paths (control.tree), and
+    their regions do not confine it (safeMotion keeps it from the people themselves)."""
+    names = {c.other for c in people}
+    give_way = tuple(d.disc for d in obs.people if d.name in names)
+    return TreeContext(
+        ctx.workspace, ctx.task, ctx.bounds, ctx.local_comm, ctx.sensing_radius_m,
+        ctx.footprint_radius_m, frozenset() if give_way else o_conf, sensed(obs), give_way,
+        ctx.footprint_radius_m + ctx.local_comm.stop_distance_m, PERSON_HORIZON_S,
+    )
+
+
+def replan(
+    ctx: AgentContext, region: int, buchi: frozenset[int], blocked: frozenset[int]
+) -> Plan | None:
+    """The global replan from (region, Büchi set) around ``blocked``; None if infeasible."""
+    try:
+        return optimal_plan(ctx.task, region, buchi, gamma=ctx.gamma, blocked=blocked,
+                            robot=ctx.name)
+    except InfeasibleTaskError:
+        return None
+
+
+def guard(ctx: AgentContext, obs: Observation, cmd: Command) -> Command:
+    """The safety stop (:func:`~ltlfleet.coordination.motion.safety_stop`) over tau_s,
+    then the wall check of the next tick (:func:`~ltlfleet.coordination.motion.wall_stop`)."""
+    cmd = safety_stop(
+        obs.pose, cmd, sensed(obs), footprint_m=ctx.footprint_radius_m,
+        gap_m=ctx.local_comm.stop_distance_m, horizon_s=ctx.local_comm.tau_s, dt_s=ctx.dt_s,
+    )
+    return wall_stop(ctx.workspace, obs.pose, cmd, footprint_m=ctx.footprint_radius_m,
+                     dt_s=ctx.dt_s)

@@ -316,3 +316,47 @@ def test_after_yielding_to_a_walker_who_has_gone_the_route_is_not_kept_blocked()
         plan = lc.LocalCommStrategy().decide(ctx, obs, mem).plan
         assert plan is not None
         assert bool(o_conf & set(plan.prefix + plan.suffix)) != keeps_detour
+
+
+HALL_WALKER = """
+name: hall-walker
+workspace:
+  regions:
+  - {name: room0, polygon: [[0.0, 0.0], [2.583, 0.0], [2.898, 2.92], [0.0, 2.92]]}
+  - {name: room1, polygon: [[2.783, 0.0], [5.094, 0.0], [4.974, 2.92], [3.098, 2.92]]}
+  - {name: room2, polygon: [[5.294, 0.0], [8.104, 0.0], [8.104, 2.92], [5.174, 2.92]]}
+  - {name: wall0, polygon: [[2.583, 0.0], [2.783, 0.0], [3.098, 2.92], [2.898, 2.92]]}
+  - {name: wall1, polygon: [[5.094, 0.0], [5.294, 0.0], [5.174, 2.92], [4.974, 2.92]]}
+  - {name: hall0, box: [0.0, 2.92, 3.098, 4.366]}
+  - {name: hall1, box: [3.098, 2.92, 5.174, 4.366]}
+  - {name: hall2, box: [5.174, 2.92, 8.104, 4.366]}
+  obstacles: [wall0, wall1]
+robots:
+- name: robot0
+  start: {x_m: 3.987, y_m: 1.46, theta_rad: -2.575}
+  task: '[]<> hall2 && []<> room2'
+people:
+- name: person0
+  radius_m: 0.25
+  motion:
+    kind: goal-seeking
+    start: [4.136, 3.643]
+    goals: [[1.549, 3.643], [4.136, 3.643], [6.639, 3.643]]
+    speed_mps: 0.576
+strategy: local-comm
+seed: 1
+duration_s: 60.0
+"""
+
+
+def test_a_walker_pacing_the_hall_is_let_pass_not_backed_away_from() -> None:
+    """Eval scenario rooms-0001 (robot0 alone): a walker paces the hall the robot must
+    cross at 0.58 m/s, passing every 9 s. When a yield to a person meant leaving the
+    sensing disc and the conflict regions, the robot backed into its room at every pass
+    and completed no cycle in 180 s; giving way -- stepping out of the walker's
+    predicted path and letting them pass -- it completes its first in 35 s."""
+    res = run_scenario(parse_scenario_text(HALL_WALKER))
+    (st,) = res.stats
+    assert res.collisions == 0 and st.trap_entries == 0
+    assert any(e.kind == "hold" and "letting them pass" in e.detail for e in res.events)
+    assert st.suffix_cycles >= 1

@@ -208,3 +208,36 @@ def test_start_inside_conflict_region_can_escape() -> None:
 def test_point_helpers() -> None:
     assert point_segment_distance(0, 1, -1, 0, 1, 0) == pytest.approx(1.0)
     assert Point(0, 0).distance_to(Point(3, 4)) == 5
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_giving_way_ends_out_of_the_walkers_path_inside_the_disc(seed: int) -> None:
+    """A tree that gives way to a walker (a yield to people only) stops at the first
+    accepted node where the robot, standing, is out of the walker's predicted path --
+    the conflict region it stands in and the sensing disc need not be left."""
+    from ltlfleet.control.tree.checks import clear_of_paths
+
+    start = Pose(1.5, 2.5, 0.0)  # R14, a walker 1 m ahead comes straight at it
+    walker = MovingDisc(2.5, 2.5, 0.25, vx_mps=-0.4)
+    conf = frozenset({WS.index_of("R14"), WS.index_of("R15")})
+    ctx = _ctx(conflict_regions=conf, sensed=(walker,), give_way=(walker,),
+               give_way_reach_m=0.25, give_way_horizon_s=4.0)
+    assert not clear_of_paths(start.point, 0.0, (walker,), 0.25, 4.0)
+    res = grow_local_tree(start, _start_buchi(TASK, start), ctx, np.random.default_rng(seed))
+    assert res.found and res.leaf is not None and res.leaf > 0
+    leaf = res.nodes[res.leaf]
+    assert clear_of_paths(leaf.pose.point, leaf.time_s, (walker,), 0.25, 4.0)
+    assert all(not clear_of_paths(n.pose.point, n.time_s, (walker,), 0.25, 4.0)
+               for n in res.nodes[:-1])  # the first such node
+    _check_tree_invariants(res, ctx)
+
+
+def test_a_robot_already_out_of_the_walkers_path_stays_where_it_is() -> None:
+    """The root is a leaf when the walker's path passes wide of the robot: it waits
+    there for the walker to pass (no branch, no samples)."""
+    start = Pose(1.5, 2.5, 0.0)
+    walker = MovingDisc(2.5, 1.5, 0.25, vy_mps=0.4)  # crosses 1 m ahead of it
+    ctx = _ctx(sensed=(walker,), give_way=(walker,), give_way_reach_m=0.25,
+               give_way_horizon_s=4.0)
+    res = grow_local_tree(start, _start_buchi(TASK, start), ctx, np.random.default_rng(0))
+    assert res.leaf == 0 and res.branch == (0,) and res.samples == 0

@@ -80,6 +80,7 @@ _PAUSE_LIMIT_S = 3.0  # abandon a branch whose replay the safety stop paused thi
 _VIA_MARGIN_M = 0.03  # extra clearance asked of the straight line from a leaf to the plan
 _VIA_REACHED_M = 0.1  # the region-centre detour counts as done within this
 _PEOPLE_WAIT_S = 8.0  # let walkers pass this long, then plan round their regions
+_LET_PASS_MIN_S = 1.0  # ... and at least this long
 
 
 @dataclass(frozen=True, slots=True)
@@ -355,7 +356,8 @@ class LocalCommStrategy:
                     return self._yield(ctx, obs, mem, people, ())
                 plan = replan(ctx, region, obs.buchi, conflict_regions(ctx, people)) or plan
                 progress = start_progress(plan, region)  # long wait: go round them
-            elif robots or people:
+            elif robots or people or (mem.people_only and obs.time_s - mem.hold_until_s
+                                      < _LET_PASS_MIN_S):  # no flapping on the threshold
                 return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         mem = replace(mem, mode="plan", waiting=False)
         return self._follow_plan(ctx, obs, mem, received, progress, plan, ())

@@ -28,6 +28,17 @@ def test_safety_stop_sees_bodies_crossing_mid_horizon() -> None:
     assert _stop(Pose(0, 0, 0), Command(0.35, 0.0), walker).v_mps == 0.0
 
 
+def test_safety_stop_lets_a_robot_back_away_from_a_walker_coming_at_it() -> None:
+    """Closing in is judged against standing still: moving away from a walker who comes
+    at the robot faster than it can drive is not cancelled (the distance still falls,
+    but more slowly than if it stopped); driving towards a standing body still is."""
+    walker = [MovingDisc(0.7, 0.0, 0.25, vx_mps=-0.5)]
+    away = Command(0.35, 0.0)
+    assert _stop(Pose(0, 0, 3.14159), away, walker) == away
+    assert _stop(Pose(0, 0, 0.0), away, walker).v_mps == 0.0  # towards the walker
+    assert _stop(Pose(0, 0, 1.5708), away, walker) == away  # stepping aside
+
+
 def test_entry_point_only_when_the_line_clips_an_obstacle() -> None:
     ws = grid_workspace(3, 3, 1.0, obstacle_cells=["R9"])  # R9: x in [2, 3), y in [2, 3)
     r5 = ws.index_of("R5")

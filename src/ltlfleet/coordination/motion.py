@@ -53,7 +53,10 @@ def safety_stop(
     The robot's arc and each body's constant-velocity prediction are compared at every
     tick of the next ``horizon_s`` seconds (an endpoint check alone misses two bodies
     that pass through each other); closing in means coming within
-    ``footprint + radius + gap_m`` and closer than now. Turning stays allowed.
+    ``footprint + radius + gap_m`` of the body and closer than the robot would be had it
+    stopped: motion is cancelled where it makes the approach worse than standing still,
+    not where the body alone closes in -- stopping a robot that backs away from a walker
+    coming at it only lets the walker reach it sooner. Turning stays allowed.
     """
     if cmd.v_mps == 0.0 or not bodies:
         return cmd
@@ -62,11 +65,10 @@ def safety_stop(
     mine = [end_pose(pose, cmd.v_mps, cmd.w_radps, k * dt_s).point for k in range(1, steps + 1)]
     for d in bodies:
         need = footprint_m + d.radius_m + gap_m
-        now = math.hypot(here.x_m - d.x_m, here.y_m - d.y_m)
         for k, p in enumerate(mine, start=1):
             c = d.centre_at(k * dt_s)
             dist = p.distance_to(c)
-            if dist < need and dist < now:
+            if dist < need and dist < here.distance_to(c):
                 return Command(0.0, cmd.w_radps)
     return cmd
 

@@ -21,23 +21,16 @@ Every tick the robot (section III-A of the paper):
    (:func:`~ltlfleet.control.tree.sampling.grow_local_tree`) grows a tree to a leaf
    outside the sensing disc, and the global replan
    (:func:`~ltlfleet.planning.optimal_plan`) runs from the leaf's (region, Büchi set)
-   with O_conf blocked. The robot replays the branch's inputs (exact for the unicycle),
-   then installs that plan. If the blocked replan is infeasible (the only way on goes
-   through the conflict), it waits at the leaf until its normal plan no longer meets a
-   higher-priority trajectory. If Algorithm 1 finds no leaf within N_max samples it
-   holds still for ``hold_retry_s`` and retries: a ``hold`` event, never a crash.
-If the task is lost (a trap state, e.g. a person pushed the robot into a forbidden
-region) it stops, records one ``hold`` event saying so, and keeps broadcasting
-a ``hold`` trajectory (infinite potential: it never outranks anyone) so that blocked
-neighbours defer to it and go around.
-
-A safety stop guards every command: forward motion that would bring the footprint
-within ``stop_distance_m`` of a sensed robot or person within ``tau_s`` is cancelled
-(turning stays allowed); so is motion whose next tick would bring the footprint onto a
-static obstacle or blocked region, or the centre out of the workspace (the wall stop).
-Events: ``conflict`` once per conflict episode by the robot
-that yields (the one that resolves it), ``hold`` when waiting or when no leaf was
-found, ``replan`` (by the agent) for every installed plan.
+   with O_conf blocked; the robot replays the branch's inputs, then installs that plan,
+   or, if it is infeasible, waits at the leaf until its normal plan is clear. A yield
+   to people only *gives way*: the leaf is where the robot stands out of their
+   predicted paths (possibly where it is), and there it lets them pass. No leaf within
+   N_max samples: it holds for ``hold_retry_s`` and retries (a ``hold`` event).
+If the task is lost (a trap state) it stops, records one ``hold`` event, and
+broadcasts a ``hold`` trajectory of infinite potential (it never outranks anyone).
+Every command passes the safety stop and the wall stop (``local_comm_motion.guard``).
+Events: ``conflict`` once per conflict episode by the robot that yields, ``hold`` when
+waiting or when no leaf was found, ``replan`` (by the agent) for every installed plan.
 """
 
 from __future__ import annotations
@@ -64,6 +57,7 @@ from ltlfleet.runtime.strategies.local_comm_exchange import CHANNEL
 from ltlfleet.runtime.strategies.local_comm_motion import (
     conflict_regions,
     guard,
+    people_coming,
     replan,
     tree_context,
 )
@@ -291,20 +285,29 @@ class LocalCommStrategy:
         step = mem.branch[k]
         expect = end_pose(step.start, step.command.v_mps, step.command.w_radps, elapsed - k * tau)
         if expect.point.distance_to(obs.pose.point) > _OFF_BRANCH_M:
-            ev = Event("hold", "left the local branch (blocked?): holding, will retry")
-            mem = replace(mem, mode="hold", hold_until_s=obs.time_s, branch=(), waiting=False)
-            return self._finish(ctx, obs, mem, _STOP, [], "hold", None, (ev,))
+            return self._regrow(ctx, obs, mem, "left the local branch (blocked?)")
         path = self._branch_path(mem, k, tau)
         cmd = guard(ctx, obs, step.command)
         if cmd != step.command:  # someone is in the way: pause the replay, keep the branch
             paused = mem.paused_s + ctx.dt_s
-            if paused >= _PAUSE_LIMIT_S:  # the branch is stale: grow a new tree now
-                ev = Event("hold", f"local branch blocked for {paused:.1f} s: new tree")
-                mem = replace(mem, mode="hold", hold_until_s=obs.time_s, branch=(), paused_s=0.0)
-                return self._finish(ctx, obs, mem, _STOP, [], "hold", None, (ev,))
+            if paused >= _PAUSE_LIMIT_S or people_coming(ctx, obs):  # stale: a new tree now
+                return self._regrow(ctx, obs, mem, f"local branch blocked for {paused:.1f} s")
             mem = replace(mem, branch_start_s=mem.branch_start_s + ctx.dt_s, paused_s=paused)
             cmd = _STOP
         return self._finish(ctx, obs, mem, cmd, path, "local", None, ())
+
+    def _regrow(
+        self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory, why: str
+    ) -> Decision[LocalCommMemory]:
+        """The branch cannot be replayed: yield afresh at once to people coming at the
+        robot (a paused replay let walkers reach it), else hold and retry."""
+        mem = replace(mem, mode="hold", hold_until_s=obs.time_s, branch=(), paused_s=0.0,
+                      waiting=False)
+        coming = people_coming(ctx, obs)
+        if coming:
+            return self._yield(ctx, obs, mem, coming, (Event("hold", f"{why}: new tree"),))
+        ev = Event("hold", f"{why}: holding, will retry")
+        return self._finish(ctx, obs, mem, _STOP, [], "hold", None, (ev,))
 
     def _end_branch(
         self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory,

@@ -8,6 +8,8 @@ every command passes.
 
 from __future__ import annotations
 
+import math
+
 from ltlfleet.control.tree.sampling import TreeContext
 from ltlfleet.coordination import Conflict
 from ltlfleet.coordination.motion import safety_stop, wall_stop
@@ -16,9 +18,10 @@ from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import MovingDisc
 from ltlfleet.planning import Plan, optimal_plan
 from ltlfleet.runtime.strategies import AgentContext, Observation
+from ltlfleet.runtime.strategies import local_comm_exchange as exchange
 from ltlfleet.runtime.strategies.local_comm_exchange import PERSON_HORIZON_S
 
-__all__ = ["conflict_regions", "guard", "replan", "sensed", "tree_context"]
+__all__ = ["conflict_regions", "guard", "people_coming", "replan", "sensed", "tree_context"]
 
 
 def sensed(obs: Observation) -> tuple[MovingDisc, ...]:
@@ -45,6 +48,14 @@ def tree_context(
         ctx.footprint_radius_m, frozenset() if give_way else o_conf, sensed(obs), give_way,
         ctx.footprint_radius_m + ctx.local_comm.stop_distance_m, PERSON_HORIZON_S,
     )
+
+
+def people_coming(ctx: AgentContext, obs: Observation) -> list[Conflict]:
+    """The sensed people who would meet the robot where it stands (the meeting rule of
+    :mod:`ltlfleet.coordination.people` on its position alone)."""
+    me = exchange.local_trajectory(ctx, obs, [], seq=0, mode="hold", potential_m=math.inf,
+                                   yields_to=(), waited_s=0.0)
+    return exchange.people_in_the_way(ctx, obs, me)
 
 
 def replan(

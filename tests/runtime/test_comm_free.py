@@ -195,3 +195,106 @@ def test_a_robot_being_passed_is_held_longer_at_its_last_position() -> None:
     assert track_discs(seen, Obs(6.5), 1.5, passing=frozenset({"r"}),  # type: ignore[arg-type]
                        pass_hold_s=6.0) == ()
     assert extrapolate(other, 0.0, 3.0, 0.0).position == Point(1.0, 0.0)
+
+
+def test_a_robot_velocity_that_flips_every_tick_averages_out_a_steady_one_is_followed() -> None:
+    from ltlfleet.geometry import Point
+    from ltlfleet.runtime.strategies import SensedDisc
+    from ltlfleet.runtime.strategies.comm_free_problem import track_discs
+
+    class Obs:  # the fields track_discs reads
+        def __init__(self, t: float, robots: tuple[SensedDisc, ...],
+                     people: tuple[SensedDisc, ...] = ()) -> None:
+            self.time_s, self.robots, self.people = t, robots, people
+
+    def estimate(kind: str, vx: list[float]) -> list[float]:
+        tracked: tuple[tuple[SensedDisc, float], ...] = ()
+        out = []
+        for k, v in enumerate(vx):
+            d = SensedDisc(kind, "b", Point(1.0, 0.0), v, 0.0, 0.15)  # type: ignore[arg-type]
+            obs = Obs(0.1 * k, (d,)) if kind == "robot" else Obs(0.1 * k, (), (d,))
+            tracked = track_discs(tracked, obs, 1.5)  # type: ignore[arg-type]
+            out.append(tracked[0][0].vx_mps)
+        return out
+
+    flipping = estimate("robot", [0.35 * (-1) ** k for k in range(30)])
+    assert max(abs(v) for v in flipping[10:]) < 0.1
+    assert estimate("robot", [0.35] * 10)[-1] > 0.3  # within a second
+    assert estimate("person", [0.35 * (-1) ** k for k in range(5)])[-1] == 0.35  # as sensed
+
+
+def _crossing(angle_deg: float, strategy: str, shield: bool) -> RunResult:
+    """A walker at 0.6 m/s (the evaluation's fastest) crosses open space straight through
+    the cell where the robot starts its patrol, 3 m away at t = 0."""
+    from ltlfleet.world.scenario import scenario_from_dict
+
+    a = math.radians(angle_deg)
+    dx, dy = 3 * math.cos(a), 3 * math.sin(a)
+    walk = [[3.5 + dx, 3.5 + dy], [3.5 - dx, 3.5 - dy]]
+    return run_scenario(scenario_from_dict({
+        "name": "crossing",
+        "workspace": {"grid": {"rows": 7, "cols": 7, "cell_m": 1.0}},
+        "robots": [{"name": "r", "start": {"x_m": 3.5, "y_m": 3.5},
+                    "task": "[]<> R25 && []<> R32"}],
+        "people": [{"name": "w", "motion": {"kind": "scripted", "waypoints": walk,
+                                           "speed_mps": 0.6}}],
+        "strategy": strategy, "duration_s": 9, "dt_s": 0.1, "shield": {"enabled": shield},
+    }))  # fmt: skip
+
+
+@pytest.mark.parametrize("angle_deg", [0.0, 45.0, 90.0, 135.0])
+def test_a_walker_crossing_open_space_does_not_hit_a_comm_free_robot(angle_deg: float) -> None:
+    assert _count(_crossing(angle_deg, "nominal", False), "collision") >= 1  # walked into
+    assert _count(_crossing(angle_deg, "comm-free", True), "collision") == 0
+
+
+def _two_rooms(name: str, robots: list[tuple[str, float, float, float, str]], seed: int,
+               duration_s: float) -> str:
+    """The eval `corridor` layout of 3 x 10 cells: two 3x2 rooms joined by the one-cell
+    corridor R13-R18; robots (name, x, y, heading, task)."""
+    rows = "".join(
+        f"  - name: {robot}\n    start: {{x_m: {x}, y_m: {y}, theta_rad: {th}}}\n"
+        f"    task: \"{task}\"\n"
+        for robot, x, y, th, task in robots
+    )
+    return (
+        "name: " + name + "\nworkspace:\n  grid: {rows: 3, cols: 10, cell_m: 1.0}\n"
+        "  obstacles: [R3, R4, R5, R6, R7, R8, R23, R24, R25, R26, R27, R28]\n"
+        f"robots:\n{rows}connectivity: 8\nstrategy: comm-free\nseed: {seed}\n"
+        f"duration_s: {duration_s}\n"
+    )
+
+
+# corridor-0000 of the sweep: a swap through a one-cell corridor (R13-R18). The two
+# robots meet in it at t = 18 s, back off out of each other's sensing disc and come
+# back; judged only against robots sensed that tick, the standoff rule first saw the
+# other robot at 35 s (at the peak of a lunge, when the stall clock had just restarted).
+SWAP = _two_rooms("swap", [("robot0", 1.5, 0.5, -0.957, "[]<> R20 && []<> R21"),
+                              ("robot1", 9.5, 1.5, 1.119, "[]<> R12 && []<> R30")], 0, 25)
+
+
+def test_a_corridor_standoff_is_resolved_within_seconds_of_the_meeting() -> None:
+    res = run_scenario(parse_scenario_text(SWAP))
+    gave = [e for e in res.events if e.kind == "conflict" and "standoff" in e.detail]
+    assert gave, "nobody gave way in 10 s of standoff"  # before: the first at 35.2 s
+    assert _count(res, "collision") == 0
+
+
+def test_a_retreat_that_enters_no_region_of_its_route_for_wait_s_is_given_up() -> None:
+    from ltlfleet.geometry import Pose
+    from ltlfleet.runtime.strategies.comm_free_standoff import WAIT_S, Standoff, retreat_target
+
+    class Obs:  # the fields retreat_target reads
+        def __init__(self, t: float, region: int) -> None:
+            self.time_s, self.region, self.robots = t, region, ()
+            self.pose = Pose(0.5, 0.5, 0.0)
+
+    s = Standoff(since_s=10.0, retreat=(2, 3), refuge=3, other="b", wait_until_s=math.inf)
+    s1, to = retreat_target(None, Obs(12.0, 1), s)  # type: ignore[arg-type]
+    assert to == 2 and s1.retreat == (2, 3)
+    s2, to = retreat_target(None, Obs(20.0, 2), s1)  # type: ignore[arg-type]
+    assert to == 3 and s2.step_s == 20.0  # a region entered: the clock restarts
+    s3, to = retreat_target(None, Obs(20.0 + WAIT_S - 0.1, 2), s2)  # type: ignore[arg-type]
+    assert to == 3
+    s4, to = retreat_target(None, Obs(20.0 + WAIT_S + 0.1, 2), s3)  # type: ignore[arg-type]
+    assert to is None and not s4.retreating  # stuck on the way (before: backing off forever)

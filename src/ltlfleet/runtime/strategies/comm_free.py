@@ -137,8 +137,11 @@ class CommFreeStrategy:
             mem = replace(memory, standoff=standoff)
             if refuge is not None and tracked:  # backing off: the plan waits (no replan)
                 return self._drive(ctx, obs, mem, tracked, refuge, None, [])
-            if refuge is not None:
-                cmd = nominal_command(obs.pose, ctx.centres[refuge], ctx.nominal, ctx.bounds)
+            if refuge is not None:  # through the shared edge where a wall cuts the line
+                goal = ctx.centres[refuge]
+                via = detour_point(ctx.workspace, obs.pose.point, obs.region, refuge, goal,
+                                   footprint_m=ctx.footprint_radius_m, margin_m=DETOUR_MARGIN_M)
+                cmd = nominal_command(obs.pose, via or goal, ctx.nominal, ctx.bounds)
                 mem = replace(mem, active=False, warm=None, last=None, tracked=(),
                               passing=frozenset())
                 return Decision(self._guard(ctx, obs, cmd), mem)
@@ -160,7 +163,8 @@ class CommFreeStrategy:
             if safe.v_mps == 0.0 and cmd.v_mps != 0.0:  # the straight line is barred:
                 safe = self._guard(ctx, obs, base.command)  # via the region's centre
             return Decision(safe, mem, base.plan, base.events)
-        verdict = resolve(ctx, obs, standoff, self.cuts)
+        held = tuple(d for d, seen in tracked if seen < obs.time_s)
+        verdict = resolve(ctx, obs, standoff, self.cuts, held)
         plan, events = base.plan, [*base.events, *verdict.events]
         if verdict.plan is not None and obs.region is not None:
             plan = verdict.plan

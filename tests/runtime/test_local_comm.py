@@ -19,7 +19,7 @@ import pytest
 import ltlfleet.runtime.strategies.local_comm as lc
 from ltlfleet.control.tree.sampling import LocalTreeResult, TreeContext, retrack
 from ltlfleet.coordination import LocalTrajectory
-from ltlfleet.geometry import Pose
+from ltlfleet.geometry import Point, Pose
 from ltlfleet.io.scenario import load_scenario, parse_scenario_text
 from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.setup import run_scenario
@@ -360,3 +360,43 @@ def test_a_walker_pacing_the_hall_is_let_pass_not_backed_away_from() -> None:
     assert res.collisions == 0 and st.trap_entries == 0
     assert any(e.kind == "hold" and "letting them pass" in e.detail for e in res.events)
     assert st.suffix_cycles >= 1
+
+
+def test_letting_walkers_pass_waits_at_least_a_second_and_goes_round_them_after_8_s() -> None:
+    """A robot waiting for walkers to pass (mode ``hold``, ``waiting``, ``people_only``):
+    with nobody in its way it still waits out the first second (no flapping on the
+    meeting threshold), then takes its unblocked plan; with a walker coming along its
+    route it keeps waiting, and after 8 s it takes the plan round the walker's regions."""
+    from ltlfleet.control.nominal import start_progress
+    from ltlfleet.planning import optimal_plan
+    from ltlfleet.runtime.setup import prepare
+    from ltlfleet.runtime.strategies import Observation
+    from ltlfleet.sim.sensing import SensedDisc
+
+    sc = scenario_from_dict({
+        "name": "let-pass", "workspace": {"grid": {"rows": 3, "cols": 5, "cell_m": 1.0}},
+        "robots": [{"name": "r", "start": {"x_m": 0.5, "y_m": 0.5, "theta_rad": 0.0},
+                    "task": "[]<> R1 && []<> R5"}],
+        "strategy": "local-comm", "duration_s": 10, "dt_s": 0.1, "seed": 0,
+    })
+    ctx = prepare(sc).contexts[0]
+    ws, task = ctx.workspace, ctx.task
+    here = ws.index_of("R1")
+    buchi = task.initial_buchi(here)
+    free = optimal_plan(task, here, buchi, gamma=ctx.gamma)
+    assert ws.index_of("R2") in free.prefix  # the way on is along the bottom row
+    walker = SensedDisc("person", "walker", Point(2.5, 0.5), -0.3, 0.0, 0.25)
+    waiting = lc.LocalCommMemory(mode="hold", waiting=True, people_only=True, hold_until_s=0.0)
+
+    def decide(t: float, people: tuple[SensedDisc, ...]) -> Any:
+        obs = Observation(t, Pose(0.5, 0.5, 0.0), lc._STOP, here, buchi,
+                          start_progress(free, here), (), people)
+        return lc.LocalCommStrategy().decide(ctx, obs, waiting)
+
+    early, late = decide(0.5, ()), decide(1.5, ())
+    assert early.memory.mode == "hold" and early.plan is None
+    assert late.memory.mode == "plan" and late.plan is not None
+    kept, round_ = decide(3.0, (walker,)), decide(9.0, (walker,))
+    assert kept.memory.mode == "hold" and kept.plan is None
+    assert round_.memory.mode == "plan" and round_.plan is not None
+    assert ws.index_of("R2") not in round_.plan.prefix

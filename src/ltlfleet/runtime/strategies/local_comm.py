@@ -21,23 +21,16 @@ Every tick the robot (section III-A of the paper):
    (:func:`~ltlfleet.control.tree.sampling.grow_local_tree`) grows a tree to a leaf
    outside the sensing disc, and the global replan
    (:func:`~ltlfleet.planning.optimal_plan`) runs from the leaf's (region, Büchi set)
-   with O_conf blocked. The robot replays the branch's inputs (exact for the unicycle),
-   then installs that plan. If the blocked replan is infeasible (the only way on goes
-   through the conflict), it waits at the leaf until its normal plan no longer meets a
-   higher-priority trajectory. If Algorithm 1 finds no leaf within N_max samples it
-   holds still for ``hold_retry_s`` and retries: a ``hold`` event, never a crash.
-If the task is lost (a trap state, e.g. a person pushed the robot into a forbidden
-region) it stops, records one ``hold`` event saying so, and keeps broadcasting
-a ``hold`` trajectory (infinite potential: it never outranks anyone) so that blocked
-neighbours defer to it and go around.
-
-A safety stop guards every command: forward motion that would bring the footprint
-within ``stop_distance_m`` of a sensed robot or person within ``tau_s`` is cancelled
-(turning stays allowed); so is motion whose next tick would bring the footprint onto a
-static obstacle or blocked region, or the centre out of the workspace (the wall stop).
-Events: ``conflict`` once per conflict episode by the robot
-that yields (the one that resolves it), ``hold`` when waiting or when no leaf was
-found, ``replan`` (by the agent) for every installed plan.
+   with O_conf blocked; the robot replays the branch's inputs, then installs that plan,
+   or, if it is infeasible, waits at the leaf until its normal plan is clear. A yield
+   to people only *gives way*: the leaf is where the robot stands out of their
+   predicted paths (possibly where it is), and there it lets them pass. No leaf within
+   N_max samples: it holds for ``hold_retry_s`` and retries (a ``hold`` event).
+If the task is lost (a trap state) it stops, records one ``hold`` event, and
+broadcasts a ``hold`` trajectory of infinite potential (it never outranks anyone).
+Every command passes the safety stop and the wall stop (``local_comm_motion.guard``).
+Events: ``conflict`` once per conflict episode by the robot that yields, ``hold`` when
+waiting or when no leaf was found, ``replan`` (by the agent) for every installed plan.
 """
 
 from __future__ import annotations
@@ -50,18 +43,24 @@ from typing import Literal
 import numpy as np
 
 from ltlfleet.control.nominal import PlanProgress, nominal_command, start_progress
-from ltlfleet.control.tree.sampling import LocalTreeResult, TreeContext, grow_local_tree
+from ltlfleet.control.tree.sampling import LocalTreeResult, grow_local_tree
 from ltlfleet.control.tree.steering import end_pose
 from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts
-from ltlfleet.coordination.motion import detour_point, safety_stop, upcoming_regions, wall_stop
+from ltlfleet.coordination.motion import detour_point, upcoming_regions
 from ltlfleet.coordination.progress import remaining_plan_cost_m
 from ltlfleet.dynamics import Command
-from ltlfleet.errors import InfeasibleTaskError
-from ltlfleet.geometry import MovingDisc, Point, Pose
-from ltlfleet.planning import Plan, optimal_plan
+from ltlfleet.geometry import Point, Pose
+from ltlfleet.planning import Plan
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation, Outgoing
 from ltlfleet.runtime.strategies import local_comm_exchange as exchange
 from ltlfleet.runtime.strategies.local_comm_exchange import CHANNEL
+from ltlfleet.runtime.strategies.local_comm_motion import (
+    conflict_regions,
+    guard,
+    people_coming,
+    replan,
+    tree_context,
+)
 from ltlfleet.runtime.strategies.nominal import lost_event, task_lost
 from ltlfleet.sim.events import TREE_NO_LEAF
 from ltlfleet.transport import codec
@@ -74,6 +73,8 @@ _OFF_BRANCH_M = 0.05  # abandon a branch when this far from where replay puts us
 _PAUSE_LIMIT_S = 3.0  # abandon a branch whose replay the safety stop paused this long
 _VIA_MARGIN_M = 0.03  # extra clearance asked of the straight line from a leaf to the plan
 _VIA_REACHED_M = 0.1  # the region-centre detour counts as done within this
+_PEOPLE_WAIT_S = 8.0  # let walkers pass this long, then plan round their regions
+_LET_PASS_MIN_S = 1.0  # ... and at least this long
 
 
 @dataclass(frozen=True, slots=True)
@@ -107,10 +108,6 @@ class LocalCommMemory:
     via: Point | None = None
     lost: bool = False  # the task was lost (a trap state) last tick: holding still
     people_only: bool = False  # the branch yields to people only (no robot)
-
-
-def _sensed(obs: Observation) -> tuple[MovingDisc, ...]:
-    return tuple(d.disc for d in (*obs.robots, *obs.people))
 
 
 @dataclass(frozen=True, slots=True)
@@ -174,7 +171,7 @@ class LocalCommStrategy:
         events: tuple[Event, ...],
     ) -> Decision[LocalCommMemory]:
         if plan is None and progress.deviated:
-            plan = self._replan(ctx, obs.region, obs.buchi, frozenset())  # type: ignore[arg-type]
+            plan = replan(ctx, obs.region, obs.buchi, frozenset())  # type: ignore[arg-type]
             if plan is not None:
                 progress = start_progress(plan, obs.region)  # type: ignore[arg-type]
                 events = (*events, Event("deviation", "off route: replanned"))
@@ -197,7 +194,7 @@ class LocalCommStrategy:
         mem = replace(mem, mode="plan", yielding_to=frozenset(), waiting=False)
         goal = mem.via if mem.via is not None else ctx.centres[progress.target]
         want = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds)
-        cmd = self._guard(ctx, obs, want)
+        cmd = guard(ctx, obs, want)
         blocked = mem.blocked_s + ctx.dt_s if cmd != want else 0.0
         mem = replace(mem, blocked_s=blocked)
         if blocked >= ctx.local_comm.block_timeout_s:
@@ -232,8 +229,7 @@ class LocalCommStrategy:
         higher: list[Conflict], events: tuple[Event, ...],
     ) -> Decision[LocalCommMemory]:
         """Run Algorithm 1 around the higher-priority trajectories, then the global replan."""
-        ws = ctx.workspace
-        o_conf = frozenset(ws.index_of(r) for c in higher for r in c.regions if ws.has_region(r))
+        o_conf = conflict_regions(ctx, higher)
         others = frozenset(c.other for c in higher)
         new = others - mem.yielding_to
         evs = list(events)
@@ -241,14 +237,14 @@ class LocalCommStrategy:
             common = sorted({r for c in higher for r in c.regions})
             who = ",".join(sorted(others))
             evs.append(Event("conflict", f"yield to {who} in {','.join(common)}"))
-        tree_ctx = TreeContext(
-            ws, ctx.task, ctx.bounds, ctx.local_comm, ctx.sensing_radius_m,
-            ctx.footprint_radius_m, o_conf, _sensed(obs),
-        )
+        people_only = all(c.message.potential_m == -math.inf for c in higher)
+        tree_ctx = tree_context(ctx, obs, o_conf, higher if people_only else [])
         rng = np.random.default_rng([ctx.seed, ctx.index, mem.trees])
         res = grow_local_tree(obs.pose, obs.buchi, tree_ctx, rng)
         mem = replace(mem, trees=mem.trees + 1, yielding_to=mem.yielding_to | others,
-                      people_only=all(c.message.potential_m == -math.inf for c in higher))
+                      people_only=people_only)
+        if res.found and len(res.branch) == 1:  # out of the walkers' way already
+            return self._stand_clear(ctx, obs, mem, tuple(evs))
         if not res.found:
             rj = res.rejected
             why = (f"buchi {rj.empty_buchi}, potential {rj.infinite_potential}, "
@@ -266,12 +262,12 @@ class LocalCommStrategy:
     ) -> Decision[LocalCommMemory]:
         nodes = res.branch_nodes
         leaf = nodes[-1]
-        pending = self._replan(ctx, leaf.region, leaf.buchi, o_conf)
+        pending = replan(ctx, leaf.region, leaf.buchi, o_conf)
         steps = tuple(BranchStep(a.pose, b.command) for a, b in itertools.pairwise(nodes))
         mem = replace(mem, mode="local", branch=steps, branch_start_s=obs.time_s,
                       pending=pending, blocked=o_conf, waiting=False, paused_s=0.0)
         path = [n.pose.point for n in nodes[1:]]
-        cmd = self._guard(ctx, obs, steps[0].command)
+        cmd = guard(ctx, obs, steps[0].command)
         if cmd != steps[0].command:
             mem = replace(mem, branch_start_s=obs.time_s + ctx.dt_s)
             cmd = _STOP
@@ -289,20 +285,29 @@ class LocalCommStrategy:
         step = mem.branch[k]
         expect = end_pose(step.start, step.command.v_mps, step.command.w_radps, elapsed - k * tau)
         if expect.point.distance_to(obs.pose.point) > _OFF_BRANCH_M:
-            ev = Event("hold", "left the local branch (blocked?): holding, will retry")
-            mem = replace(mem, mode="hold", hold_until_s=obs.time_s, branch=(), waiting=False)
-            return self._finish(ctx, obs, mem, _STOP, [], "hold", None, (ev,))
+            return self._regrow(ctx, obs, mem, "left the local branch (blocked?)")
         path = self._branch_path(mem, k, tau)
-        cmd = self._guard(ctx, obs, step.command)
+        cmd = guard(ctx, obs, step.command)
         if cmd != step.command:  # someone is in the way: pause the replay, keep the branch
             paused = mem.paused_s + ctx.dt_s
-            if paused >= _PAUSE_LIMIT_S:  # the branch is stale: grow a new tree now
-                ev = Event("hold", f"local branch blocked for {paused:.1f} s: new tree")
-                mem = replace(mem, mode="hold", hold_until_s=obs.time_s, branch=(), paused_s=0.0)
-                return self._finish(ctx, obs, mem, _STOP, [], "hold", None, (ev,))
+            if paused >= _PAUSE_LIMIT_S or people_coming(ctx, obs):  # stale: a new tree now
+                return self._regrow(ctx, obs, mem, f"local branch blocked for {paused:.1f} s")
             mem = replace(mem, branch_start_s=mem.branch_start_s + ctx.dt_s, paused_s=paused)
             cmd = _STOP
         return self._finish(ctx, obs, mem, cmd, path, "local", None, ())
+
+    def _regrow(
+        self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory, why: str
+    ) -> Decision[LocalCommMemory]:
+        """The branch cannot be replayed: yield afresh at once to people coming at the
+        robot (a paused replay let walkers reach it), else hold and retry."""
+        mem = replace(mem, mode="hold", hold_until_s=obs.time_s, branch=(), paused_s=0.0,
+                      waiting=False)
+        coming = people_coming(ctx, obs)
+        if coming:
+            return self._yield(ctx, obs, mem, coming, (Event("hold", f"{why}: new tree"),))
+        ev = Event("hold", f"{why}: holding, will retry")
+        return self._finish(ctx, obs, mem, _STOP, [], "hold", None, (ev,))
 
     def _end_branch(
         self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory,
@@ -312,14 +317,15 @@ class LocalCommStrategy:
         assert region is not None
         plan = mem.pending
         if mem.people_only:  # a walker moves on: its regions stay open if it is out of the way
-            free = self._replan(ctx, region, obs.buchi, frozenset())
+            free = replan(ctx, region, obs.buchi, frozenset())
             cand = None if free is None else self._trajectory(
                 ctx, obs, self._plan_path(ctx, start_progress(free, region)), mem, "plan")
-            if cand is not None and not exchange.people_in_the_way(ctx, obs, cand) \
-                    and not exchange.outranking(ctx, cand, mem.last_sent, received):
+            if cand is not None and not exchange.outranking(ctx, cand, mem.last_sent, received):
+                if exchange.people_in_the_way(ctx, obs, cand):  # out of their way: let them pass
+                    return self._stand_clear(ctx, obs, replace(mem, branch=(), pending=None), ())
                 plan = free
         if plan is None or plan.start != region:
-            plan = self._replan(ctx, region, obs.buchi, mem.blocked)
+            plan = replan(ctx, region, obs.buchi, mem.blocked)
         mem = replace(mem, branch=(), pending=None)
         if plan is None:  # the only way on is through the conflict: wait at the leaf
             ev = Event("hold", "plan around the conflict infeasible: waiting for it to clear")
@@ -340,39 +346,39 @@ class LocalCommStrategy:
             return self._yield(ctx, obs, mem, higher, ())
         if obs.time_s < mem.hold_until_s:
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
-        plan = self._replan(ctx, region, obs.buchi, frozenset())
+        plan = replan(ctx, region, obs.buchi, frozenset())
         if plan is None:
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         progress = start_progress(plan, region)
         cand = self._trajectory(ctx, obs, self._plan_path(ctx, progress), mem, "plan")
-        if mem.waiting and (exchange.outranking(ctx, cand, mem.last_sent, received)
-                            or exchange.people_in_the_way(ctx, obs, cand)):
-            return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
+        if mem.waiting:
+            robots = exchange.outranking(ctx, cand, mem.last_sent, received)
+            people = exchange.people_in_the_way(ctx, obs, cand)
+            if people and not robots and mem.people_only:
+                if obs.time_s - mem.hold_until_s < _PEOPLE_WAIT_S:  # stay (or step) clear
+                    return self._yield(ctx, obs, mem, people, ())
+                plan = replan(ctx, region, obs.buchi, conflict_regions(ctx, people)) or plan
+                progress = start_progress(plan, region)  # long wait: go round them
+            elif robots or people or (mem.people_only and obs.time_s - mem.hold_until_s
+                                      < _LET_PASS_MIN_S):  # no flapping on the threshold
+                return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         mem = replace(mem, mode="plan", waiting=False)
         return self._follow_plan(ctx, obs, mem, received, progress, plan, ())
 
+    def _stand_clear(
+        self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory,
+        events: tuple[Event, ...],
+    ) -> Decision[LocalCommMemory]:
+        """Out of the walkers' predicted paths: wait where it stands for them to pass
+        (``hold_until_s`` keeps when the wait began; :meth:`_hold` ends it)."""
+        if not mem.waiting:
+            events = (*events, Event("hold", "out of the walkers' way: letting them pass"))
+        since = mem.hold_until_s if mem.waiting else obs.time_s
+        mem = replace(mem, mode="hold", waiting=True, hold_until_s=since, branch=(),
+                      pending=None)
+        return self._finish(ctx, obs, mem, _STOP, [], "hold", None, events)
+
     # ------------------------------------------------------------------ helpers
-
-    @staticmethod
-    def _replan(
-        ctx: AgentContext, region: int, buchi: frozenset[int], blocked: frozenset[int]
-    ) -> Plan | None:
-        try:
-            return optimal_plan(ctx.task, region, buchi, gamma=ctx.gamma, blocked=blocked,
-                                robot=ctx.name)
-        except InfeasibleTaskError:
-            return None
-
-    @staticmethod
-    def _guard(ctx: AgentContext, obs: Observation, cmd: Command) -> Command:
-        """The safety stop (:func:`~ltlfleet.coordination.motion.safety_stop`) over tau_s,
-        then the wall check of the next tick (:func:`~ltlfleet.coordination.motion.wall_stop`)."""
-        cmd = safety_stop(
-            obs.pose, cmd, _sensed(obs), footprint_m=ctx.footprint_radius_m,
-            gap_m=ctx.local_comm.stop_distance_m, horizon_s=ctx.local_comm.tau_s, dt_s=ctx.dt_s,
-        )
-        return wall_stop(ctx.workspace, obs.pose, cmd, footprint_m=ctx.footprint_radius_m,
-                         dt_s=ctx.dt_s)
 
     def _finish(
         self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory, cmd: Command,

@@ -22,10 +22,13 @@ True
 from __future__ import annotations
 
 from ltlfleet.automata.letters import LetterSpace
+from ltlfleet.automata.symbolic import SymbolicSpace
 from ltlfleet.logic.formula import Formula, Op
 
 
-def constant_letters(f: Formula, space: LetterSpace, index: dict[str, int]) -> int | None:
+def constant_letters(
+    f: Formula, space: LetterSpace | SymbolicSpace, index: dict[str, int]
+) -> int | None:
     """The letters ``l`` of ``space`` with ``l^ω`` satisfying the NNF formula ``f`` (atom
     ``a`` is atom number ``index[a]``); None for an operator outside NNF."""
     memo: dict[Formula, int | None] = {}

@@ -75,6 +75,9 @@ def test_exactly_one_robot_gives_way_and_refuges_are_safe_to_stand_in(seed: int)
         one = gives_way(ts, cuts, centres, ("r1", a, pa), ("r2", b, pb))
         two = gives_way(ts, cuts, centres, ("r2", b, pb), ("r1", a, pa))
         assert one != two  # the verdict is shared: exactly one gives way
+        later = gives_way(ts, cuts, centres, ("r1", a, pa), ("r2", b, pb), turn=3)
+        assert later == two  # odd turns of the shared clock: the other one gives way
+        assert gives_way(ts, cuts, centres, ("r2", b, pb), ("r1", a, pa), turn=3) == one
         route = refuge_route(ts, a, b, cuts, my_side(centres, pa, pb))
         if route:
             assert b not in route

@@ -15,7 +15,9 @@ word:
   from the other robot's line of travel (:func:`off_its_line`: out of its way);
 * the robot with the *shorter* way to its refuge gives way; equal lengths: the robot
   whose name is larger (:func:`gives_way`). Both compute both lengths from the same
-  sensed positions, so exactly one of them gives way.
+  sensed positions, so exactly one of them gives way. Every other :data:`TURN_S` of
+  the shared clock the verdict is reversed, so that no robot gives way at every
+  meeting (the clocks of the team are synchronised, as the paper's robots are).
 
 The robot that gives way first tries a global replan with the other robot's region
 masked (another door); if that is infeasible or keeps the same way, it backs into its
@@ -31,7 +33,11 @@ from collections.abc import Callable, Sequence
 from ltlfleet.geometry import Point
 from ltlfleet.world import TransitionSystem
 
-__all__ = ["Side", "cut_regions", "gives_way", "my_side", "off_its_line", "refuge_route"]
+__all__ = ["TURN_S", "Side", "cut_regions", "gives_way", "my_side", "off_its_line", "refuge_route"]
+
+
+TURN_S = 40.0
+"""Length of one turn of the shared clock: in odd turns the other robot gives way."""
 
 
 def cut_regions(ts: TransitionSystem) -> frozenset[int]:
@@ -143,12 +149,16 @@ def my_side(centres: Sequence[Point], me: Point, other: Point) -> Callable[[int,
 
 def gives_way(
     ts: TransitionSystem, cuts: frozenset[int], centres: Sequence[Point], me: Side,
-    other: Side,
+    other: Side, turn: int = 0,
 ) -> bool:
     """Whether the robot ``me`` gives way to ``other`` (each ``(name, region, position)``).
 
     The one with the shorter way to a refuge gives way; ties: the larger name. Both
     robots evaluate this on the same (name, region) pairs, so exactly one gives way.
+    An odd ``turn`` (the shared clock's period, :data:`TURN_S`) reverses the verdict:
+    without it a robot whose refuge is always the nearer one gives way at every meeting
+    and can starve (rooms-0001 of the eval: the robot beside a side room backed into it
+    five times in 180 s and never reached its goal past the other robot's beat).
     The Büchi sets are not used here (the other robot's is unknown): the lengths are
     those of the map alone, and the robot that gives way then looks for a route its
     own task allows.
@@ -157,6 +167,5 @@ def gives_way(
                                      my_side(centres, me[2], other[2])))
     theirs = route_length(refuge_route(ts, other[1], me[1], cuts,
                                        my_side(centres, other[2], me[2])))
-    if mine != theirs:
-        return mine < theirs
-    return me[0] > other[0]
+    verdict = mine < theirs if mine != theirs else me[0] > other[0]
+    return verdict != (turn % 2 == 1)

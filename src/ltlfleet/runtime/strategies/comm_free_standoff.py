@@ -25,7 +25,13 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 from ltlfleet.control.nominal import start_progress
-from ltlfleet.coordination.standoff import gives_way, my_side, off_its_line, refuge_route
+from ltlfleet.coordination.standoff import (
+    TURN_S,
+    gives_way,
+    my_side,
+    off_its_line,
+    refuge_route,
+)
 from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import Point
 from ltlfleet.planning import Plan, optimal_plan
@@ -116,7 +122,8 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     if other in obs.robots and _making_way(obs.pose.point, other):  # it gives way already
         return Verdict(fresh)
     me = (ctx.name, obs.region, obs.pose.point)
-    if not gives_way(ctx.ts, cuts, ctx.centres, me, (other.name, o, other.position)):
+    turn = int(obs.time_s // TURN_S)  # the shared clock: who gives way alternates
+    if not gives_way(ctx.ts, cuts, ctx.centres, me, (other.name, o, other.position), turn):
         return Verdict(fresh)
     plan = _masked_plan(ctx, obs, o)
     if plan is not None:

@@ -292,16 +292,9 @@ def test_after_yielding_to_a_walker_who_has_gone_the_route_is_not_kept_blocked()
     the walker had gone. (Robot conflicts keep the paper's blocked replan.)"""
     from ltlfleet.control.nominal import start_progress
     from ltlfleet.planning import optimal_plan
-    from ltlfleet.runtime.setup import prepare
     from ltlfleet.runtime.strategies import Observation
 
-    sc = scenario_from_dict({
-        "name": "walker-gone", "workspace": {"grid": {"rows": 3, "cols": 5, "cell_m": 1.0}},
-        "robots": [{"name": "r", "start": {"x_m": 0.5, "y_m": 0.5, "theta_rad": 0.0},
-                    "task": "[]<> R1 && []<> R5"}],
-        "strategy": "local-comm", "duration_s": 10, "dt_s": 0.1, "seed": 0,
-    })
-    ctx = prepare(sc).contexts[0]
+    ctx = _patrol_context("walker-gone")
     ws, task = ctx.workspace, ctx.task
     here = ws.index_of("R1")
     buchi = task.initial_buchi(here)
@@ -369,17 +362,10 @@ def test_letting_walkers_pass_waits_at_least_a_second_and_goes_round_them_after_
     route it keeps waiting, and after 8 s it takes the plan round the walker's regions."""
     from ltlfleet.control.nominal import start_progress
     from ltlfleet.planning import optimal_plan
-    from ltlfleet.runtime.setup import prepare
     from ltlfleet.runtime.strategies import Observation
     from ltlfleet.sim.sensing import SensedDisc
 
-    sc = scenario_from_dict({
-        "name": "let-pass", "workspace": {"grid": {"rows": 3, "cols": 5, "cell_m": 1.0}},
-        "robots": [{"name": "r", "start": {"x_m": 0.5, "y_m": 0.5, "theta_rad": 0.0},
-                    "task": "[]<> R1 && []<> R5"}],
-        "strategy": "local-comm", "duration_s": 10, "dt_s": 0.1, "seed": 0,
-    })
-    ctx = prepare(sc).contexts[0]
+    ctx = _patrol_context("let-pass")
     ws, task = ctx.workspace, ctx.task
     here = ws.index_of("R1")
     buchi = task.initial_buchi(here)
@@ -400,3 +386,16 @@ def test_letting_walkers_pass_waits_at_least_a_second_and_goes_round_them_after_
     assert kept.memory.mode == "hold" and kept.plan is None
     assert round_.memory.mode == "plan" and round_.plan is not None
     assert ws.index_of("R2") not in round_.plan.prefix
+
+
+def _patrol_context(name: str) -> Any:
+    """The agent context of one robot patrolling R1 and R5 of a 3x5 grid from R1."""
+    from ltlfleet.runtime.setup import prepare
+
+    sc = scenario_from_dict({
+        "name": name, "workspace": {"grid": {"rows": 3, "cols": 5, "cell_m": 1.0}},
+        "robots": [{"name": "r", "start": {"x_m": 0.5, "y_m": 0.5, "theta_rad": 0.0},
+                    "task": "[]<> R1 && []<> R5"}],
+        "strategy": "local-comm", "duration_s": 10, "dt_s": 0.1, "seed": 0,
+    })
+    return prepare(sc).contexts[0]

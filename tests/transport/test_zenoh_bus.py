@@ -114,8 +114,14 @@ def test_roundtrip_and_wildcards(pair: tuple[ZenohBus, ZenohBus]) -> None:
     time.sleep(0.05)
     poses.drain()
     deep.drain()
+    # Paced as an agent publishes (a few samples a tick), not as one burst: the bus's
+    # publishers are express with Zenoh's default congestion control, which drops a
+    # sample when the transmit queue is full, and on a loaded machine a burst of 20
+    # express samples can fill it before the transmit thread runs (the distributed
+    # runtime tolerates drops: docs/distributed.md). Each sample still must arrive.
     for i in range(20):
         server.publish(f"fleet/robot/r{i % 3}/pose", codec.encode(_Ping(i)))
+        time.sleep(0.005)
     server.publish("fleet/robot/r1/cmd", b"c")
     got = _collect(poses, 20, skip=b"p")  # a probe may still be in flight
     assert [codec.decode_as(s.payload, _Ping).n for s in got] == list(range(20))

@@ -83,10 +83,13 @@ def test_killing_the_sim_stops_every_agent(probe: Probe, tmp_path: Path) -> None
                                          "--out", str(tmp_path)))  # fmt: skip
 
         def moving() -> bool:
+            # the probe must also hear each robot's odometry: the timing below is taken
+            # from the last odom it heard (its subscription can match the simulator's
+            # publisher later than the agents' do on a loaded machine)
             return all(sum(m.linear.x > 0 for _, m in probe.heard[f"/{n}/cmd_vel"]) >= 20
-                       for n in names)  # fmt: skip
+                       and probe.heard[f"/{n}/odom"] for n in names)  # fmt: skip
 
-        probe.wait_for(moving, 150.0, "both robots moving")
+        probe.wait_for(moving, 150.0, "both robots moving, their odometry heard")
         group.kill("sim", signal.SIGKILL)
         time.sleep(1.5)
         counts = {n: len(probe.heard[f"/{n}/cmd_vel"]) for n in names}

@@ -246,8 +246,7 @@ def _empty(h: Formula, ab: Alphabet, builder: Builder) -> bool:
     ``builder`` may be shared by the checks of one formula: its promise numbering then
     spans them all, which renames acceptance sets but decides emptiness the same way.
     """
-    index = {a: i for i, a in enumerate(ab.atoms)}
-    if constant_letters(h, ab.space, index):
+    if constant_letters(h, ab.space, builder.atom_index):
         return False  # satisfied by a constant word: no tableau needed
     tgba = build_tgba(h, ab.atoms, or_states=False, max_states=64, builder=builder)
     if tgba is None:

@@ -30,10 +30,13 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 
+from ltlfleet.control.tree.checks import point_shape_distance
 from ltlfleet.geometry import Point
 from ltlfleet.world import TransitionSystem
+from ltlfleet.world.regions import Workspace
 
-__all__ = ["TURN_S", "Side", "cut_regions", "gives_way", "my_side", "off_its_line", "refuge_route"]
+__all__ = ["TURN_S", "Side", "cut_regions", "gives_way", "my_side", "off_its_line",
+           "refuge_route", "room_to_pass"]
 
 
 TURN_S = 40.0
@@ -135,6 +138,55 @@ def off_its_line(centres: Sequence[Point], me: Point, other: Point, vx_mps: floa
 def route_length(route: tuple[int, ...] | None) -> float:
     """Moves of a refuge route; inf when there is none."""
     return float("inf") if route is None else float(len(route))
+
+
+PASS_STEP_M = 0.02
+"""Resolution of the free-width scan of :func:`room_to_pass`."""
+PASS_SLACK_M = 0.1
+"""Room beyond the passing distance that :func:`room_to_pass` asks for each robot."""
+
+
+def room_to_pass(ws: Workspace, a: Point, b: Point, *, footprint_m: float, pass_m: float,
+                 margin_m: float = 0.1) -> bool:
+    """Whether two robots at ``a`` and ``b`` have room to pass each other side by side.
+
+    Across the line through the two centres, at its midpoint, the scan measures how far
+    a centre can move to either side with the footprint off every static obstacle and
+    blocked region and the centre ``margin_m`` inside the workspace bounds; there is
+    room when the two reaches together are at least ``pass_m`` (the passing distance
+    between the centres) plus :data:`PASS_SLACK_M` for each robot. A one-cell corridor
+    has no room (1 m, 0.15 m footprints: 0.7 m of centre positions across it, against
+    0.65 + 0.2 m); a 1.55 m hall between rooms and the arena's edge has. Symmetric in ``a`` and ``b``, so both robots of a meeting reach the same answer
+    from the two positions. A midpoint that is itself not free (the robots meet round
+    a corner) has no room.
+    """
+    dx, dy = b.x_m - a.x_m, b.y_m - a.y_m
+    d = math.hypot(dx, dy)
+    if d == 0.0:
+        return False
+    nx, ny = -dy / d, dx / d
+    mx, my = (a.x_m + b.x_m) / 2.0, (a.y_m + b.y_m) / 2.0
+    bx = ws.bounds
+    shapes = (*ws.obstacles, *(ws.regions[k].shape for k in sorted(ws.blocked)))
+    reach_m = pass_m + 2.0 * PASS_SLACK_M + footprint_m
+    near = [s for s in shapes if point_shape_distance(Point(mx, my), s) <= reach_m]
+
+    def free(t: float) -> bool:
+        p = Point(mx + t * nx, my + t * ny)
+        inside = (bx.xmin_m + margin_m <= p.x_m <= bx.xmax_m - margin_m
+                  and bx.ymin_m + margin_m <= p.y_m <= bx.ymax_m - margin_m)
+        return inside and all(point_shape_distance(p, s) >= footprint_m for s in near)
+
+    if not free(0.0):
+        return False
+    need = pass_m + 2.0 * PASS_SLACK_M
+    reach = 0.0
+    for sign in (1.0, -1.0):
+        t = 0.0
+        while reach + t < need and free(sign * (t + PASS_STEP_M)):
+            t += PASS_STEP_M
+        reach += t
+    return reach >= need
 
 
 Side = tuple[str, int, Point]

@@ -127,7 +127,8 @@ class CommFreeStrategy:
         self, ctx: AgentContext, obs: Observation, memory: CommFreeMemory
     ) -> Decision[CommFreeMemory]:
         tracked = track_discs(memory.tracked, obs, ctx.mpc.hold_s, passing=memory.passing,
-                              pass_hold_s=ctx.mpc.pass_hold_s)
+                              pass_hold_s=ctx.mpc.pass_hold_s,
+                              sensing_radius_m=ctx.sensing_radius_m)
         if memory.standoff.retreating and not task_lost(ctx, obs) and obs.region is not None:
             plan_target = obs.progress.target
             standoff, refuge = retreat_target(

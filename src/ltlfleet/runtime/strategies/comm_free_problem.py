@@ -131,9 +131,14 @@ def max_planes(ctx: AgentContext) -> int:
 
 
 
+FALSIFY_MARGIN_M = 0.1
+"""A held disc this far inside the sensing disc, and not sensed, is known to be gone."""
+
+
 def track_discs(
     previous: tuple[tuple[SensedDisc, float], ...], obs: Observation, hold_s: float, *,
     passing: frozenset[str] = frozenset(), pass_hold_s: float = 0.0,
+    sensing_radius_m: float | None = None,
 ) -> tuple[tuple[SensedDisc, float], ...]:
     """The discs sensed now (stamped now), plus those lost less than ``hold_s`` ago, and
     those lost less than ``pass_hold_s`` ago that were in the way (names in ``passing``).
@@ -145,6 +150,13 @@ def track_discs(
     drives back in -- which would otherwise be a standoff. A disc being passed is kept
     longer: otherwise the nominal controller, back in charge, steers the robot back onto
     the line through the cell centres and undoes the sidestep of the pass.
+
+    With ``sensing_radius_m``, a held disc whose assumed position (the last one for a
+    disc being passed, else extrapolated) lies :data:`FALSIFY_MARGIN_M` or more inside
+    the sensing disc is dropped: were it there, it would be sensed. A robot that drove
+    on was otherwise kept as a ghost where it was lost, and the MPC stood in front of
+    the empty spot (eval ``crowd-0000``: 4 s, again and again, and the standoff rule
+    backed robots away from ghosts).
     """
     now = obs.robots + obs.people
     names = {d.name for d in now}
@@ -155,6 +167,13 @@ def track_discs(
         if d.name not in names and (obs.time_s - seen <= hold_s
                                     or (d.name in passing and obs.time_s - seen <= pass_hold_s))
     )
+    if sensing_radius_m is not None:
+        here, inner = obs.pose.point, sensing_radius_m - FALSIFY_MARGIN_M
+        kept = tuple(
+            (d, seen) for d, seen in kept
+            if extrapolate(d, seen, obs.time_s, 0.0 if d.name in passing else math.inf)
+            .position.distance_to(here) > inner
+        )
     return tuple((d, obs.time_s) for d in now) + kept
 
 

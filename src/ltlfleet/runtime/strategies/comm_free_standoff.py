@@ -31,6 +31,7 @@ from ltlfleet.coordination.standoff import (
     my_side,
     off_its_line,
     refuge_route,
+    room_to_pass,
 )
 from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import Point
@@ -50,6 +51,9 @@ AWAY_MPS = 0.05
 """A robot moving away from this one this fast is already making way."""
 WAIT_S = 20.0
 """The longest wait in a refuge before replanning anyway."""
+KEEP_LIMIT = 3
+"""Judgements in a row that a robot keeps its way against one that does not make way,
+after which it gives way itself (the other has no way out)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -64,6 +68,9 @@ class Standoff:
     other: str = ""
     wait_until_s: float = -math.inf
     step_s: float = -math.inf  # when the last region of the retreat route was entered
+    judged: str = ""  # the robot of the last judgement, when, and how often this robot
+    judged_s: float = -math.inf  # kept its way against it in a row (0: it gave way, or
+    kept: int = 0  # there was room to pass)
 
     @property
     def retreating(self) -> bool:
@@ -121,10 +128,16 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     fresh = replace(s, since_s=obs.time_s, best_m=math.inf)  # judge again after STALL_S
     if other in obs.robots and _making_way(obs.pose.point, other):  # it gives way already
         return Verdict(fresh)
+    again = s.judged == other.name and obs.time_s - s.judged_s <= 2.0 * STALL_S
+    fresh = replace(fresh, judged=other.name, judged_s=obs.time_s, kept=0)
+    if not again and _room_to_pass(ctx, obs.pose.point, other):
+        return Verdict(fresh)  # first meeting where there is room: the passing rule
     me = (ctx.name, obs.region, obs.pose.point)
     turn = int(obs.time_s // TURN_S)  # the shared clock: who gives way alternates
-    if not gives_way(ctx.ts, cuts, ctx.centres, me, (other.name, o, other.position), turn):
-        return Verdict(fresh)
+    keeps = not gives_way(ctx.ts, cuts, ctx.centres, me, (other.name, o, other.position), turn)
+    kept = s.kept + 1 if again else 1
+    if keeps and kept < KEEP_LIMIT:
+        return Verdict(replace(fresh, kept=kept))
     plan = _masked_plan(ctx, obs, o)
     if plan is not None:
         ev = Event("conflict", f"standoff with {other.name}: replanned around "
@@ -139,6 +152,15 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     refuge = route[-1] if route else obs.region
     return Verdict(replace(fresh, retreat=route, refuge=refuge, other=other.name,
                            wait_until_s=math.inf), None, (ev,))
+
+
+def _room_to_pass(ctx: AgentContext, here: Point, other: SensedDisc) -> bool:
+    """:func:`~ltlfleet.coordination.standoff.room_to_pass` with the passing distance of
+    the MPC's right-hand rule."""
+    pass_m = (ctx.footprint_radius_m + other.radius_m + ctx.mpc.clearance_m
+              + ctx.mpc.pass_gap_m)
+    return room_to_pass(ctx.workspace, here, other.position, footprint_m=ctx.footprint_radius_m,
+                        pass_m=pass_m)
 
 
 def _making_way(here: Point, other: SensedDisc) -> bool:

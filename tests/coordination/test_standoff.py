@@ -10,7 +10,15 @@ import pytest
 from ltlfleet.coordination import LocalTrajectory
 from ltlfleet.coordination.motion import detour_point, portal_point, trap_stop
 from ltlfleet.coordination.people import MeetingRule, meeting_regions, person_conflicts
-from ltlfleet.coordination.standoff import cut_regions, gives_way, my_side, refuge_route
+from ltlfleet.coordination.standoff import (
+    TURN_SPAN_MOVES,
+    cut_regions,
+    gives_way,
+    my_side,
+    refuge_route,
+    room_to_pass,
+    route_length,
+)
 from ltlfleet.coordination.trajectory import path_regions
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Box, MovingDisc, Point, Polygon, Pose
@@ -76,8 +84,13 @@ def test_exactly_one_robot_gives_way_and_refuges_are_safe_to_stand_in(seed: int)
         two = gives_way(ts, cuts, centres, ("r2", b, pb), ("r1", a, pa))
         assert one != two  # the verdict is shared: exactly one gives way
         later = gives_way(ts, cuts, centres, ("r1", a, pa), ("r2", b, pb), turn=3)
-        assert later == two  # odd turns of the shared clock: the other one gives way
-        assert gives_way(ts, cuts, centres, ("r2", b, pb), ("r1", a, pa), turn=3) == one
+        assert later != gives_way(ts, cuts, centres, ("r2", b, pb), ("r1", a, pa), turn=3)
+        ways = [route_length(refuge_route(ts, x, y, cuts, my_side(centres, px, py)))
+                for x, y, px, py in ((a, b, pa, pb), (b, a, pb, pa))]
+        close = ways[0] == ways[1] or abs(ways[0] - ways[1]) <= TURN_SPAN_MOVES
+        # odd turns of the shared clock: the other one gives way, unless its way to a
+        # refuge is much longer than this one's (or it has none)
+        assert later == (two if close else one)
         route = refuge_route(ts, a, b, cuts, my_side(centres, pa, pb))
         if route:
             assert b not in route
@@ -181,3 +194,20 @@ def test_a_person_is_in_the_way_only_where_the_paths_meet_in_space_and_time() ->
     assert c.regions == got
     standing = MovingDisc(1.2, 0.5, 0.25)  # standing on the way: met at once
     assert meeting_regions(ws, me, standing, rule, **kw)  # type: ignore[arg-type]
+
+
+def test_room_to_pass_in_halls_and_open_cells_not_in_a_one_cell_corridor() -> None:
+    # rooms of 2 columns x 3 rows joined by a one-cell corridor in the middle row
+    ws = grid_workspace(3, 7, 1.0, obstacle_cells=["R3", "R4", "R5", "R17", "R18", "R19"])
+    kw = {"footprint_m": 0.15, "pass_m": 0.65}
+    assert not room_to_pass(ws, Point(3.5, 1.5), Point(4.7, 1.5), **kw)  # in the corridor
+    assert not room_to_pass(ws, Point(1.5, 1.5), Point(2.7, 1.5), **kw)  # at its mouth
+    assert room_to_pass(ws, Point(0.5, 1.5), Point(1.7, 1.5), **kw)  # in a 3 m room
+    assert room_to_pass(ws, Point(0.5, 1.5), Point(1.7, 1.5), footprint_m=0.15,
+                        pass_m=2.7) is False  # 2.8 m of centres, 2.9 m asked
+    assert room_to_pass(ws, Point(1.7, 1.5), Point(0.5, 1.5), **kw)  # symmetric
+    # a 1.55 m hall along the arena's edge above an open room: room, also diagonally
+    hall = polygon_workspace([Region("room", Box(0, 0, 6, 2.3), frozenset({"room"})),
+                              Region("hall", Box(0, 2.3, 6, 3.85), frozenset({"hall"}))])
+    assert room_to_pass(hall, Point(2.0, 3.05), Point(2.9, 3.05), footprint_m=0.2, pass_m=0.75)
+    assert room_to_pass(hall, Point(2.0, 3.5), Point(2.8, 2.8), footprint_m=0.2, pass_m=0.75)

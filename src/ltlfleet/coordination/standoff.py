@@ -35,12 +35,23 @@ from ltlfleet.geometry import Point
 from ltlfleet.world import TransitionSystem
 from ltlfleet.world.regions import Workspace
 
-__all__ = ["TURN_S", "Side", "cut_regions", "gives_way", "my_side", "off_its_line",
-           "refuge_route", "room_to_pass"]
+__all__ = [
+    "TURN_S",
+    "TURN_SPAN_MOVES",
+    "Side",
+    "cut_regions",
+    "gives_way",
+    "my_side",
+    "off_its_line",
+    "refuge_route",
+    "room_to_pass",
+]
 
 
 TURN_S = 40.0
 """Length of one turn of the shared clock: in odd turns the other robot gives way."""
+TURN_SPAN_MOVES = 2
+"""Odd turns reverse the verdict only between refuge ways this close (in moves)."""
 
 
 def cut_regions(ts: TransitionSystem) -> frozenset[int]:
@@ -156,8 +167,9 @@ def room_to_pass(ws: Workspace, a: Point, b: Point, *, footprint_m: float, pass_
     room when the two reaches together are at least ``pass_m`` (the passing distance
     between the centres) plus :data:`PASS_SLACK_M` for each robot. A one-cell corridor
     has no room (1 m, 0.15 m footprints: 0.7 m of centre positions across it, against
-    0.65 + 0.2 m); a 1.55 m hall between rooms and the arena's edge has. Symmetric in ``a`` and ``b``, so both robots of a meeting reach the same answer
-    from the two positions. A midpoint that is itself not free (the robots meet round
+    0.65 + 0.2 m); a 1.55 m hall between rooms and the arena's edge has. Symmetric in
+    ``a`` and ``b``, so both robots of a meeting reach the same answer from the two
+    positions. A midpoint that is itself not free (the robots meet round
     a corner) has no room.
     """
     dx, dy = b.x_m - a.x_m, b.y_m - a.y_m
@@ -207,10 +219,15 @@ def gives_way(
 
     The one with the shorter way to a refuge gives way; ties: the larger name. Both
     robots evaluate this on the same (name, region) pairs, so exactly one gives way.
-    An odd ``turn`` (the shared clock's period, :data:`TURN_S`) reverses the verdict:
-    without it a robot whose refuge is always the nearer one gives way at every meeting
-    and can starve (rooms-0001 of the eval: the robot beside a side room backed into it
-    five times in 180 s and never reached its goal past the other robot's beat).
+    An odd ``turn`` (the shared clock's period, :data:`TURN_S`) reverses the verdict
+    when the two ways differ by at most :data:`TURN_SPAN_MOVES`: without it a robot
+    whose refuge is always the nearer one gives way at every meeting and can starve
+    (rooms-0001 of the eval: the robot beside a side room backed into it five times in
+    180 s and never reached its goal past the other robot's beat). Ways that differ
+    more are not reversed: then the turn sent a robot five cells back through a
+    one-cell corridor while the other stood one move from a side cell (eval
+    ``corridor-0003`` of seed 7, twice in 180 s: no cycle), and a robot with no
+    refuge at all was made to give way and could only hold.
     The Büchi sets are not used here (the other robot's is unknown): the lengths are
     those of the map alone, and the robot that gives way then looks for a route its
     own task allows.
@@ -220,4 +237,5 @@ def gives_way(
     theirs = route_length(refuge_route(ts, other[1], me[1], cuts,
                                        my_side(centres, other[2], me[2])))
     verdict = mine < theirs if mine != theirs else me[0] > other[0]
-    return verdict != (turn % 2 == 1)
+    close = mine == theirs or abs(mine - theirs) <= TURN_SPAN_MOVES
+    return verdict != (turn % 2 == 1 and close)

@@ -53,6 +53,7 @@ from ltlfleet.coordination.motion import detour_point, trap_stop, wall_stop
 from ltlfleet.coordination.people import crossing_ahead
 from ltlfleet.coordination.standoff import cut_regions
 from ltlfleet.dynamics import Command
+from ltlfleet.geometry import Point, Pose, wrap_angle
 from ltlfleet.planning import Plan, avoid_regions
 from ltlfleet.runtime.strategies import (
     AgentContext,
@@ -84,6 +85,7 @@ __all__ = ["CommFreeMemory", "CommFreeStrategy", "make", "mpc_problem_for", "sta
 
 DETOUR_MARGIN_M = 0.03  # clearance asked of the straight line to the next waypoint
 LET_PASS_KEEP_M = 0.35  # a crossing person this far from the footprint: wait, no MPC
+REVERSE_RAD = 2.0  # a waypoint this far off the heading is driven to backwards
 
 
 @dataclass(frozen=True, slots=True)
@@ -142,7 +144,7 @@ class CommFreeStrategy:
                 goal = ctx.centres[refuge]
                 via = detour_point(ctx.workspace, obs.pose.point, obs.region, refuge, goal,
                                    footprint_m=ctx.footprint_radius_m, margin_m=DETOUR_MARGIN_M)
-                cmd = nominal_command(obs.pose, via or goal, ctx.nominal, ctx.bounds)
+                cmd = drive_to(obs.pose, via or goal, ctx)
                 mem = replace(mem, active=False, warm=None, last=None, tracked=(),
                               passing=frozenset())
                 return Decision(self._guard(ctx, obs, cmd), mem)
@@ -176,7 +178,7 @@ class CommFreeStrategy:
             target = refuge if refuge is not None else target
         elif _let_pass(ctx, obs, tracked, target):  # a person crossing ahead: wait, aimed
             goal = ctx.centres[target]
-            turn = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds).w_radps
+            turn = drive_to(obs.pose, goal, ctx).w_radps
             mem = replace(mem, active=False, warm=None, last=None, tracked=tracked)
             return Decision(Command(0.0, turn), mem, plan, tuple(events))
         return self._drive(ctx, obs, mem, tracked, target, plan, events)
@@ -269,8 +271,26 @@ def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed:
     via = detour_point(ctx.workspace, obs.pose.point, region, progress.target, goal,
                        footprint_m=ctx.footprint_radius_m, margin_m=DETOUR_MARGIN_M)
     if via is None and not on:
-        return command
-    return nominal_command(obs.pose, via or goal, ctx.nominal, ctx.bounds)
+        return drive_to(obs.pose, goal, ctx)
+    return drive_to(obs.pose, via or goal, ctx)
+
+
+def drive_to(pose: Pose, goal: Point, ctx: AgentContext) -> Command:
+    """The nominal turn-then-go command towards ``goal``, driven backwards when the goal
+    lies more than :data:`REVERSE_RAD` off the heading.
+
+    The unicycle drives both ways (the MPC backs off at full speed); turning on the spot
+    at ``w_max`` (0.35 rad/s) costs 9 s for a half turn. In the seed-7 eval misses the
+    comm-free robots stood turning for 27-47 s of 180 s: after every MPC encounter
+    (which leaves the robot facing wherever its back-off left it) and at every goal
+    that sends it back the way it came.
+    """
+    err = wrap_angle(math.atan2(goal.y_m - pose.y_m, goal.x_m - pose.x_m) - pose.theta_rad)
+    if abs(err) <= REVERSE_RAD:
+        return nominal_command(pose, goal, ctx.nominal, ctx.bounds)
+    back = Pose(pose.x_m, pose.y_m, wrap_angle(pose.theta_rad + math.pi))
+    cmd = nominal_command(back, goal, ctx.nominal, ctx.bounds)
+    return Command(-cmd.v_mps, cmd.w_radps)
 
 
 def task_has_traps(ctx: AgentContext) -> bool:

@@ -1,8 +1,9 @@
-"""The comm-free standoff rule tick by tick: room to pass, a keeper that gives way when
-the other robot cannot, held discs that sensing shows are gone."""
+"""Comm-free rules tick by tick: room to pass, a keeper that gives way when the other
+robot cannot, held discs that sensing shows are gone, backing to a goal behind."""
 
 from __future__ import annotations
 
+import math
 from functools import cache
 
 from ltlfleet.control.nominal import start_progress
@@ -121,3 +122,20 @@ def test_a_held_disc_that_would_be_sensed_where_it_is_held_is_dropped() -> None:
     # without the sensing radius (as before) the ghost stayed for pass_hold_s
     assert track_discs(seen, Obs(1.0, 0.5), 1.5, passing=frozenset({"r"}),  # type: ignore[arg-type]
                        pass_hold_s=6.0) == seen
+
+
+def test_a_goal_behind_is_driven_to_backwards_not_turned_to_on_the_spot() -> None:
+    from ltlfleet.runtime.strategies.comm_free import REVERSE_RAD, drive_to
+
+    ctx = _prepared(CORRIDOR).contexts[0]
+    here = Pose(1.0, 1.0, 0.0)
+    ahead = drive_to(here, Point(2.0, 1.0), ctx)
+    behind = drive_to(here, Point(0.0, 1.0), ctx)
+    assert ahead.v_mps > 0.3 and behind.v_mps < -0.3  # no half turn first (9 s at w_max)
+    assert abs(behind.w_radps) < 1e-9
+    side = drive_to(here, Point(1.0, 2.0), ctx)  # 90 degrees: turn first, as before
+    assert side.v_mps == 0.0 and side.w_radps > 0.0
+    # just past REVERSE_RAD off the heading: backwards, turning the back towards it
+    a = REVERSE_RAD + 0.2
+    off = drive_to(here, Point(1.0 + math.cos(a), 1.0 + math.sin(a)), ctx)
+    assert off.v_mps <= 0.0 and off.w_radps < 0.0

@@ -91,6 +91,7 @@ def test_the_robot_that_keeps_its_way_gives_way_after_keep_limit_judgements() ->
     keeper = [_gave_way(v) for v in first].index(False)
     verdicts = _judge(prep, keeper, times)
     assert [_gave_way(v) for v in verdicts] == [False] * (KEEP_LIMIT - 1) + [True]
+    assert f"kept its way {KEEP_LIMIT} times" in verdicts[-1].events[0].detail
     # a pause longer than 2 STALL_S between judgements starts the count again
     late = _judge(prep, keeper, [times[0], times[0] + 3 * STALL_S, times[0] + 4 * STALL_S])
     assert not any(_gave_way(v) for v in late[:2])

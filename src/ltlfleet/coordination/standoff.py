@@ -17,7 +17,11 @@ word:
   whose name is larger (:func:`gives_way`). Both compute both lengths from the same
   sensed positions, so exactly one of them gives way. Every other :data:`TURN_S` of
   the shared clock the verdict is reversed, so that no robot gives way at every
-  meeting (the clocks of the team are synchronised, as the paper's robots are).
+  meeting (the clocks of the team are synchronised, as the paper's robots are); only
+  between ways at most :data:`TURN_SPAN_MOVES` apart, so a turn never sends a robot
+  far back while the other stands next to a refuge, nor a robot without one;
+* where the two have room to pass side by side (:func:`room_to_pass`) the passing
+  rule of the MPC is given a first chance (``comm_free_standoff``).
 
 The robot that gives way first tries a global replan with the other robot's region
 masked (another door); if that is infeasible or keeps the same way, it backs into its

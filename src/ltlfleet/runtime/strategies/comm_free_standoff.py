@@ -15,7 +15,15 @@ the same verdict from the map, the two positions and the two names, no messages)
   of its Büchi set), waits there until the other robot is out of sight, out of its way,
   or :data:`WAIT_S` have passed, and then replans from where it stands.
 
-Events: ``conflict`` when it gives way (with whom, and how).
+Where the two robots have room to pass side by side
+(:func:`~ltlfleet.coordination.standoff.room_to_pass`), the first judgement against a
+robot gives no verdict (the MPC's passing rule may still get them past); a second one
+within ``2 * STALL_S`` does. A robot that has kept its way in :data:`KEEP_LIMIT`
+judgements in a row against a robot that did not make way gives way itself: the map
+rule does not know the other robot's task, which may bar it from every refuge.
+
+Events: ``conflict`` when it gives way (with whom, and how), ``hold`` when it should
+but has no refuge.
 """
 
 from __future__ import annotations
@@ -138,17 +146,18 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     kept = s.kept + 1 if again else 1
     if keeps and kept < KEEP_LIMIT:
         return Verdict(replace(fresh, kept=kept))
+    who = f"standoff with {other.name}" + (f" (kept its way {KEEP_LIMIT} times)" if keeps
+                                            else "")
     plan = _masked_plan(ctx, obs, o)
     if plan is not None:
-        ev = Event("conflict", f"standoff with {other.name}: replanned around "
-                   f"{ctx.ts.names[o]}")
+        ev = Event("conflict", f"{who}: replanned around {ctx.ts.names[o]}")
         return Verdict(fresh, plan, (ev,))
     route = _safe_route(ctx, obs, o, other, cuts)
     if route is None:
-        ev = Event("hold", f"standoff with {other.name}: no refuge, waiting")
+        ev = Event("hold", f"{who}: no refuge, waiting")
         return Verdict(fresh, None, (ev,))
     names = ",".join(ctx.ts.names[r] for r in route) or "none (out of its way here)"
-    ev = Event("conflict", f"standoff with {other.name}: backing off via {names}")
+    ev = Event("conflict", f"{who}: backing off via {names}")
     refuge = route[-1] if route else obs.region
     return Verdict(replace(fresh, retreat=route, refuge=refuge, other=other.name,
                            wait_until_s=math.inf), None, (ev,))

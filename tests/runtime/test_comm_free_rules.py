@@ -140,3 +140,20 @@ def test_a_goal_behind_is_driven_to_backwards_not_turned_to_on_the_spot() -> Non
     a = REVERSE_RAD + 0.2
     off = drive_to(here, Point(1.0 + math.cos(a), 1.0 + math.sin(a)), ctx)
     assert off.v_mps <= 0.0 and off.w_radps < 0.0
+
+
+def test_a_robot_standing_still_holds_a_lost_robot_only_for_hold_s() -> None:
+    from dataclasses import replace
+
+    from ltlfleet.runtime.strategies.comm_free import CommFreeMemory
+
+    prep = _prepared(CORRIDOR)
+    ctx, strategy = prep.contexts[0], prep.strategies[0]
+    ghost = SensedDisc("robot", "b", Point(4.7, 1.5), 0.0, 0.0, 0.2)  # 1.2 m: not sensed
+    t = 10.0
+    memory = CommFreeMemory(active=True, tracked=((ghost, t - 3.0),), passing=frozenset({"b"}))
+    base = replace(_obs(prep, 0, t, ghost), robots=())
+    moving = strategy.decide(ctx, replace(base, last_command=Command(0.3, 0.0)), memory)
+    assert [d.name for d, _ in moving.memory.tracked] == ["b"]  # a pass under way
+    still = strategy.decide(ctx, replace(base, last_command=Command(0.0, 0.0)), memory)
+    assert still.memory.tracked == ()  # standing still behind a robot it cannot see

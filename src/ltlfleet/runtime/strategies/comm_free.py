@@ -86,6 +86,7 @@ __all__ = ["CommFreeMemory", "CommFreeStrategy", "make", "mpc_problem_for", "sta
 DETOUR_MARGIN_M = 0.03  # clearance asked of the straight line to the next waypoint
 LET_PASS_KEEP_M = 0.35  # a crossing person this far from the footprint: wait, no MPC
 REVERSE_RAD = 2.0  # a waypoint this far off the heading is driven to backwards
+STILL_MPS, STILL_RADPS = 0.02, 0.05  # a command this small stands still
 
 
 @dataclass(frozen=True, slots=True)
@@ -128,7 +129,8 @@ class CommFreeStrategy:
     def decide(
         self, ctx: AgentContext, obs: Observation, memory: CommFreeMemory
     ) -> Decision[CommFreeMemory]:
-        tracked = track_discs(memory.tracked, obs, ctx.mpc.hold_s, passing=memory.passing,
+        tracked = track_discs(memory.tracked, obs, ctx.mpc.hold_s,
+                              passing=_still_passing(obs, memory),
                               pass_hold_s=ctx.mpc.pass_hold_s,
                               sensing_radius_m=ctx.sensing_radius_m)
         if memory.standoff.retreating and not task_lost(ctx, obs) and obs.region is not None:
@@ -227,6 +229,20 @@ class CommFreeStrategy:
                         dt_s=ctx.dt_s)
         traps = avoid_regions(ctx.task, obs.buchi, obs.region) if obs.buchi else frozenset()
         return trap_stop(ctx.workspace, obs.pose, cmd, traps, dt_s=ctx.dt_s)
+
+
+def _still_passing(obs: Observation, memory: CommFreeMemory) -> frozenset[str]:
+    """The robots being passed, unless nothing is sensed and the robot stood still last
+    tick: then no pass is under way and a robot lost from sight is held only for
+    ``hold_s``, not ``pass_hold_s``. The longer hold keeps the MPC finishing a sidestep;
+    a robot lost 1.2 m away was otherwise held there for 6 s while the MPC stood still
+    in front of the empty spot, again and again (eval ``rooms-0001`` of seed 7, robot0:
+    4-5 s at a time, 4 times in 60 s)."""
+    last = obs.last_command
+    still = abs(last.v_mps) < STILL_MPS and abs(last.w_radps) < STILL_RADPS
+    if memory.active and still and not (obs.robots or obs.people):
+        return frozenset()
+    return memory.passing
 
 
 def _let_pass(ctx: AgentContext, obs: Observation,

@@ -104,6 +104,7 @@ class CommFreeMemory:
     tracked: tuple[tuple[SensedDisc, float], ...] = ()
     passing: frozenset[str] = frozenset()
     standoff: Standoff = field(default_factory=Standoff)
+    backing_to: int | None = None  # the target the MPC last drove to (see drive_to)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -161,9 +162,11 @@ class CommFreeStrategy:
         standoff = update_stall(memory.standoff, target, obs.pose.point, ctx.centres[target],
                                 obs.time_s)  # runs on in nominal mode: backing off and
         if not tracked:  # coming back at the edge of the sensing disc is no progress
+            back = memory.backing_to if memory.backing_to == target else None
             mem = replace(memory, active=False, warm=None, last=None, nominal=base.memory,
-                          tracked=(), passing=frozenset(), standoff=standoff)
-            cmd = _follow(ctx, obs, progress, memory.nominal, base.command)
+                          tracked=(), passing=frozenset(), standoff=standoff, backing_to=back)
+            cmd = _follow(ctx, obs, progress, memory.nominal, base.command,
+                          reverse=back is not None)
             safe = self._guard(ctx, obs, cmd)
             if safe.v_mps == 0.0 and cmd.v_mps != 0.0:  # the straight line is barred:
                 safe = self._guard(ctx, obs, base.command)  # via the region's centre
@@ -180,7 +183,7 @@ class CommFreeStrategy:
             target = refuge if refuge is not None else target
         elif _let_pass(ctx, obs, tracked, target):  # a person crossing ahead: wait, aimed
             goal = ctx.centres[target]
-            turn = drive_to(obs.pose, goal, ctx).w_radps
+            turn = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds).w_radps
             mem = replace(mem, active=False, warm=None, last=None, tracked=tracked)
             return Decision(Command(0.0, turn), mem, plan, tuple(events))
         return self._drive(ctx, obs, mem, tracked, target, plan, events)
@@ -216,7 +219,7 @@ class CommFreeStrategy:
             events.append(Event("solver_failure", f"{result.status.value}: {result.message}"))
         mem = replace(memory, active=True, warm=result.warm, activations=activations,
                       solves=memory.solves + 1, failures=failures, last=result,
-                      tracked=tracked, passing=passing)
+                      tracked=tracked, passing=passing, backing_to=target)
         command = result.command
         if not (math.isfinite(command.v_mps) and math.isfinite(command.w_radps)):
             command = Command()
@@ -263,7 +266,7 @@ def _let_pass(ctx: AgentContext, obs: Observation,
 
 
 def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed: Any,
-            command: Command) -> Command:
+            command: Command, *, reverse: bool = False) -> Command:
     """The nominal ``command``, unless the straight line to its waypoint cuts through an
     obstacle or blocked region: then towards the :func:`detour_point` (polygon regions).
 
@@ -287,22 +290,25 @@ def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed:
     via = detour_point(ctx.workspace, obs.pose.point, region, progress.target, goal,
                        footprint_m=ctx.footprint_radius_m, margin_m=DETOUR_MARGIN_M)
     if via is None and not on:
-        return drive_to(obs.pose, goal, ctx)
-    return drive_to(obs.pose, via or goal, ctx)
+        return drive_to(obs.pose, goal, ctx, reverse=reverse)
+    return drive_to(obs.pose, via or goal, ctx, reverse=reverse)
 
 
-def drive_to(pose: Pose, goal: Point, ctx: AgentContext) -> Command:
-    """The nominal turn-then-go command towards ``goal``, driven backwards when the goal
-    lies more than :data:`REVERSE_RAD` off the heading.
+def drive_to(pose: Pose, goal: Point, ctx: AgentContext, *, reverse: bool = True) -> Command:
+    """The nominal turn-then-go command towards ``goal``; with ``reverse``, driven
+    backwards when the goal lies more than :data:`REVERSE_RAD` off the heading.
 
     The unicycle drives both ways (the MPC backs off at full speed); turning on the spot
     at ``w_max`` (0.35 rad/s) costs 9 s for a half turn. In the seed-7 eval misses the
-    comm-free robots stood turning for 27-47 s of 180 s: after every MPC encounter
-    (which leaves the robot facing wherever its back-off left it) and at every goal
-    that sends it back the way it came.
+    comm-free robots stood turning for 27-47 s of 180 s, much of it after MPC
+    encounters, which leave the robot facing wherever its back-off left it. The
+    strategy reverses only on the way back to the target the MPC was driving to (and
+    while backing into a refuge), not at every waypoint: at a goal next to the previous
+    one, a robot allowed to reverse anywhere shuttled across their shared edge every
+    tick (exp3: 671 "cycles" in 200 s).
     """
     err = wrap_angle(math.atan2(goal.y_m - pose.y_m, goal.x_m - pose.x_m) - pose.theta_rad)
-    if abs(err) <= REVERSE_RAD:
+    if not reverse or abs(err) <= REVERSE_RAD:
         return nominal_command(pose, goal, ctx.nominal, ctx.bounds)
     back = Pose(pose.x_m, pose.y_m, wrap_angle(pose.theta_rad + math.pi))
     cmd = nominal_command(back, goal, ctx.nominal, ctx.bounds)

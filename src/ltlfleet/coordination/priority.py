@@ -47,7 +47,7 @@ is stuck, so it cannot create a lasting cycle; it can cost time (docs/coordinati
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 
 from ltlfleet.coordination.messages import LocalTrajectory
 
@@ -61,24 +61,41 @@ def priority_key(potential_m: float, robot: str, waited_s: float = 0.0) -> tuple
     return (pot - AGING_MPS * max(0.0, waited_s), robot)
 
 
-def key_of(msg: LocalTrajectory) -> tuple[float, str]:
-    return priority_key(msg.potential_m, msg.robot, msg.waited_s)
+def key_of(
+    msg: LocalTrajectory, depth: Mapping[str, int] | None = None
+) -> tuple[float, float, str]:
+    """The full key ``(-passage depth, aged D, name)`` of a message; smaller ranks first.
+
+    ``depth`` maps region names to their passage depth
+    (:func:`ltlfleet.coordination.passage.passage_depth`), read at the sender's region
+    (the first of ``msg.regions``); without it, or for a lost task (infinite D), the
+    depth term is 0, so a lost task still ranks below every live one.
+    """
+    aged, name = priority_key(msg.potential_m, msg.robot, msg.waited_s)
+    d = 0 if depth is None or not math.isfinite(aged) or not msg.regions else depth.get(
+        msg.regions[0], 0)
+    return (-float(d), aged, name)
 
 
-def outranks(a: LocalTrajectory, b: LocalTrajectory) -> bool:
+def outranks(
+    a: LocalTrajectory, b: LocalTrajectory, depth: Mapping[str, int] | None = None
+) -> bool:
     """Whether ``a`` has higher priority than ``b`` (deference first, then the key).
 
     If exactly one of the two lists the other in ``yields_to``, the listed one wins;
-    otherwise the key order decides. Both robots evaluate this on the same pair of
-    messages, so they agree.
+    otherwise the key order decides (:func:`key_of`: deeper in a passage first, then the
+    aged D, then the name). Both robots evaluate this on the same pair of messages, so
+    they agree.
     """
     a_defers = b.robot in a.yields_to
     b_defers = a.robot in b.yields_to
     if a_defers != b_defers:
         return b_defers
-    return key_of(a) < key_of(b)
+    return key_of(a, depth) < key_of(b, depth)
 
 
-def order(messages: Iterable[LocalTrajectory]) -> tuple[str, ...]:
+def order(
+    messages: Iterable[LocalTrajectory], depth: Mapping[str, int] | None = None
+) -> tuple[str, ...]:
     """Robot names from highest to lowest priority."""
-    return tuple(m.robot for m in sorted(messages, key=key_of))
+    return tuple(m.robot for m in sorted(messages, key=lambda m: key_of(m, depth)))

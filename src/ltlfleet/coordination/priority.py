@@ -1,7 +1,9 @@
 """The priority hierarchy that orders the robots of a conflict.
 
-Rule: a robot with a *smaller aged key* ``D - AGING_MPS * waited_s`` has the higher
-priority: D is the remaining cost of the robot's own plan to its next accepting visit
+Rule: a robot standing deeper inside a one-way passage has the higher priority
+(:mod:`ltlfleet.coordination.passage`: the robot with the shorter way out of a
+corridor yields; on the open floor the depth is 0 for all); at equal depth, a robot
+with a *smaller aged key* ``D - AGING_MPS * waited_s`` has the higher priority: D is the remaining cost of the robot's own plan to its next accepting visit
 (:func:`ltlfleet.coordination.progress.remaining_plan_cost_m`, broadcast in
 ``potential_m``) and ``waited_s`` the robot's age: the time since it last reached an
 accepting state, whatever it did meanwhile. Equal keys are broken by robot name
@@ -13,7 +15,7 @@ plan; the others plan around the conflict regions (``O_conf``).
 
 Why nobody waits forever (docs/coordination.md has the long form):
 
-1. At any instant the key ``(aged D, name)`` is a strict total order on the robots
+1. At any instant the key ``(-depth, aged D, name)`` is a strict total order on the robots
    (names are unique), computed by both sides from the same broadcast data, so in a
    conflict exactly one side yields, and "i waits for j waits for i" cannot happen:
    waiting only ever points down the order, which has no cycles.

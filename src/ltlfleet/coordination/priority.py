@@ -3,7 +3,8 @@
 Rule: a robot standing deeper inside a one-way passage has the higher priority
 (:mod:`ltlfleet.coordination.passage`: the robot with the shorter way out of a
 corridor yields; on the open floor the depth is 0 for all); at equal depth, a robot
-with a *smaller aged key* ``D - AGING_MPS * waited_s`` has the higher priority: D is the remaining cost of the robot's own plan to its next accepting visit
+with a *smaller aged key* ``D - AGING_MPS * waited_s`` has the higher priority: D is
+the remaining cost of the robot's own plan to its next accepting visit
 (:func:`ltlfleet.coordination.progress.remaining_plan_cost_m`, broadcast in
 ``potential_m``) and ``waited_s`` the robot's age: the time since it last reached an
 accepting state, whatever it did meanwhile. Equal keys are broken by robot name

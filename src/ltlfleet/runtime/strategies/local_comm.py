@@ -36,6 +36,7 @@ waiting or when no leaf was found, ``replan`` (by the agent) for every installed
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, replace
 from typing import Literal
@@ -49,16 +50,10 @@ from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts
 from ltlfleet.coordination.motion import detour_point, upcoming_regions
 from ltlfleet.coordination.progress import remaining_plan_cost_m
 from ltlfleet.dynamics import Command
-from ltlfleet.geometry import Point
+from ltlfleet.geometry import Point, Pose
 from ltlfleet.planning import Plan
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation, Outgoing
 from ltlfleet.runtime.strategies import local_comm_exchange as exchange
-from ltlfleet.runtime.strategies.local_comm_branch import (
-    BranchStep,
-    branch_path,
-    branch_steps,
-    step_at,
-)
 from ltlfleet.runtime.strategies.local_comm_exchange import CHANNEL
 from ltlfleet.runtime.strategies.local_comm_motion import (
     conflict_regions,
@@ -81,6 +76,14 @@ _VIA_MARGIN_M = 0.03  # extra clearance asked of the straight line from a leaf t
 _VIA_REACHED_M = 0.1  # the region-centre detour counts as done within this
 _PEOPLE_WAIT_S = 8.0  # let walkers pass this long, then plan round their regions
 _LET_PASS_MIN_S = 1.0  # ... and at least this long
+
+
+@dataclass(frozen=True, slots=True)
+class BranchStep:
+    """One edge of the local branch: its start pose and constant input for tau_s."""
+
+    start: Pose
+    command: Command
 
 
 @dataclass(frozen=True, slots=True)
@@ -136,6 +139,10 @@ class LocalCommStrategy:
 
     def _plan_path(self, ctx: AgentContext, progress: PlanProgress) -> list[Point]:
         return [ctx.centres[r] for r in upcoming_regions(progress, _AHEAD)]
+
+    def _branch_path(self, mem: LocalCommMemory, k: int, tau_s: float) -> list[Point]:
+        return [end_pose(s.start, s.command.v_mps, s.command.w_radps, tau_s).point
+                for s in mem.branch[k:]]
 
     # ------------------------------------------------------------------ decide
 
@@ -257,7 +264,7 @@ class LocalCommStrategy:
         nodes = res.branch_nodes
         leaf = nodes[-1]
         pending = replan(ctx, leaf.region, leaf.buchi, o_conf)
-        steps = branch_steps(nodes, ctx.local_comm.tau_s, ctx.bounds, ctx.dt_s)
+        steps = tuple(BranchStep(a.pose, b.command) for a, b in itertools.pairwise(nodes))
         mem = replace(mem, mode="local", branch=steps, branch_start_s=obs.time_s,
                       pending=pending, blocked=o_conf, waiting=False, paused_s=0.0)
         path = [n.pose.point for n in nodes[1:]]
@@ -271,14 +278,16 @@ class LocalCommStrategy:
         self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory,
         received: list[LocalTrajectory],
     ) -> Decision[LocalCommMemory]:
-        k, into_s = step_at(mem.branch, obs.time_s - mem.branch_start_s)
+        tau = ctx.local_comm.tau_s
+        elapsed = obs.time_s - mem.branch_start_s
+        k = math.floor(elapsed / tau + 1e-9)
         if k >= len(mem.branch):
             return self._end_branch(ctx, obs, mem, received)
         step = mem.branch[k]
-        expect = end_pose(step.start, step.command.v_mps, step.command.w_radps, into_s)
+        expect = end_pose(step.start, step.command.v_mps, step.command.w_radps, elapsed - k * tau)
         if expect.point.distance_to(obs.pose.point) > _OFF_BRANCH_M:
             return self._regrow(ctx, obs, mem, "left the local branch (blocked?)")
-        path = branch_path(mem.branch, k)
+        path = self._branch_path(mem, k, tau)
         cmd = guard(ctx, obs, step.command)
         if cmd != step.command:  # someone is in the way: pause the replay, keep the branch
             paused = mem.paused_s + ctx.dt_s

@@ -78,6 +78,11 @@ def test_deeper_in_a_passage_outranks_a_shorter_remaining_plan() -> None:
     assert outranks(inside, mouth, depth) and not outranks(mouth, inside, depth)
     assert order([mouth, inside], depth) == ("b", "a")
     lost = _m("c", "R11", pot=math.inf)  # a lost task ranks last, deep or not
+    # a robot that has gone STARVING_S without an accepting visit outranks every depth
+    # (eval corridor-0002: a cycle that never leaves the corridor starved a robot outside)
+    from ltlfleet.coordination.priority import STARVING_S
+    starving = _m("e", "R8", pot=9.0, waited=STARVING_S)
+    assert outranks(starving, inside, depth) and outranks(starving, _m("f", "R11", 0.0), depth)
     assert outranks(mouth, lost, depth) and outranks(_m("d", "R1", 50.0), lost, depth)
 
 

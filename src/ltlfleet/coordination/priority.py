@@ -2,7 +2,8 @@
 
 Rule: a robot standing deeper inside a one-way passage has the higher priority
 (:mod:`ltlfleet.coordination.passage`: the robot with the shorter way out of a
-corridor yields; on the open floor the depth is 0 for all); at equal depth, a robot
+corridor yields; on the open floor the depth is 0 for all; a robot ``STARVING_S``
+without an accepting visit counts as deepest); at equal depth, a robot
 with a *smaller aged key* ``D - AGING_MPS * waited_s`` has the higher priority: D is
 the remaining cost of the robot's own plan to its next accepting visit
 (:func:`ltlfleet.coordination.progress.remaining_plan_cost_m`, broadcast in
@@ -57,6 +58,9 @@ from ltlfleet.coordination.messages import LocalTrajectory
 AGING_MPS = 0.5
 """Metres of potential a robot gains per second since its last accepting visit."""
 
+STARVING_S = 20.0
+"""A robot this long without an accepting visit ranks above every passage depth."""
+
 
 def priority_key(potential_m: float, robot: str, waited_s: float = 0.0) -> tuple[float, str]:
     """The sort key: smaller is higher priority (nan counts as inf)."""
@@ -69,6 +73,10 @@ def key_of(
 ) -> tuple[float, float, str]:
     """The full key ``(-passage depth, aged D, name)`` of a message; smaller ranks first.
 
+    A robot whose age ``waited_s`` reached :data:`STARVING_S` gets depth ``inf``: depth
+    must not beat ageing for good (a cycle that never leaves a corridor would starve a
+    robot waiting outside it).
+
     ``depth`` maps region names to their passage depth
     (:func:`ltlfleet.coordination.passage.passage_depth`), read at the sender's region
     (the first of ``msg.regions``); without it, or for a lost task (infinite D), the
@@ -77,7 +85,8 @@ def key_of(
     aged, name = priority_key(msg.potential_m, msg.robot, msg.waited_s)
     d = 0 if depth is None or not math.isfinite(aged) or not msg.regions else depth.get(
         msg.regions[0], 0)
-    return (-float(d), aged, name)
+    starving = math.isfinite(aged) and msg.waited_s >= STARVING_S
+    return (-math.inf if starving else -float(d), aged, name)
 
 
 def outranks(

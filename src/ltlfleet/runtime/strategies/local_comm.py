@@ -8,9 +8,8 @@ Every tick the robot (section III-A of the paper):
    (:class:`~ltlfleet.coordination.LocalTrajectory`, via the runtime codec);
 2. decodes what its neighbours N_i(t) sent (the agent delivers only messages of
    robots it senses) and detects conflicts: common regions of the two trajectories;
-3. orders each conflict with :mod:`ltlfleet.coordination.priority` (deeper inside a
-   one-way passage first, then smaller remaining plan cost D less an age term, ties
-   by name; both sides compare the messages they
+3. orders each conflict with :mod:`ltlfleet.coordination.priority` (plan cost D less
+   age and passage-depth terms, ties by name; both sides compare the messages they
    exchanged, so they agree), and adds the sensed people who would meet it on its way
    (:mod:`ltlfleet.coordination.people`: they outrank every robot). With no
    higher-priority conflict it keeps its plan.

@@ -26,26 +26,25 @@ from collections import deque
 
 from ltlfleet.automata.letters import LetterSpace
 from ltlfleet.automata.normal import is_gf, mk_and, mk_or
+from ltlfleet.automata.or_states import EMPTY as _EMPTY
+from ltlfleet.automata.or_states import (
+    State,
+    Term,
+    conjuncts,
+    safety_loops,
+    split_state,
+    state_edges,
+)
 from ltlfleet.automata.symbolic import SymbolicSpace
 from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, sccs
 from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
-from ltlfleet.logic.formula import FALSE, TRUE, Formula, Op
+from ltlfleet.logic.formula import FALSE, Formula, Op
 from ltlfleet.logic.implication import is_universal
 
-Term = tuple[int, int, frozenset[Formula]]  # (letters, promise mask, next obligations)
-
-_EMPTY: frozenset[Formula] = frozenset()
 _TERMS_WHAT = (
     "LTL translation, pairs of terms in one tableau product on the symbolic path"
     " (declare atoms of which at most one holds with --exclusive-ap)"
 )
-
-
-def conjuncts(f: Formula) -> frozenset[Formula]:
-    """The state of a formula: the set of its top-level conjuncts (``true`` is empty)."""
-    if f is TRUE:
-        return _EMPTY
-    return frozenset(f.children) if f.op is Op.AND else frozenset((f,))
 
 
 class Builder:
@@ -249,125 +248,6 @@ def simplify_terms(terms: list[Term]) -> list[Term]:
     return out
 
 
-State = frozenset[frozenset[Formula]]  # a disjunction of conjunctions
-
-#: Disjunctive states also get edges for unions of promise sets, up to this many sets.
-MAX_PROMISE_SETS = 16
-
-
-def _antichain(sets: list[frozenset[Formula]]) -> State:
-    """The disjunction of ``sets`` without disjuncts that imply another one (supersets)."""
-    if len(sets) == 1:
-        return frozenset(sets)
-    uniq = sorted(set(sets), key=len)
-    keep: list[frozenset[Formula]] = []
-    for s in uniq:
-        if not any(k <= s for k in keep):
-            keep.append(s)
-    return frozenset(keep)
-
-
-def _classes(terms: list[Term]) -> list[tuple[int, list[int]]]:
-    """Split the letters into classes on which the same terms apply."""
-    total = 0
-    union = 0
-    for lt, _, _ in terms:
-        total += lt.bit_count()
-        union |= lt
-    if total == union.bit_count():  # pairwise disjoint: one class per term
-        return [(lt, [i]) for i, (lt, _, _) in enumerate(terms)]
-    classes: list[tuple[int, list[int]]] = []
-    for i, (lt, _, _) in enumerate(terms):
-        nxt: list[tuple[int, list[int]]] = []
-        rest = lt
-        for c, idx in classes:
-            inside = c & lt
-            if inside:
-                nxt.append((inside, [*idx, i]))
-                outside = c & ~lt
-                if outside:
-                    nxt.append((outside, idx))
-                rest &= ~c
-            else:
-                nxt.append((c, idx))
-        if rest:
-            nxt.append((rest, [i]))
-        classes = nxt
-    return classes
-
-
-def _split(state: State) -> State:
-    """Disjuncts that are a lone disjunction become one disjunct per operand."""
-    if not any(len(n) == 1 and next(iter(n)).op is Op.OR for n in state):
-        return state
-    parts: list[frozenset[Formula]] = []
-    for n in state:
-        if len(n) == 1 and (g := next(iter(n))).op is Op.OR:
-            parts.extend(conjuncts(c) for c in g.children)
-        else:
-            parts.append(n)
-    return _antichain(parts)
-
-
-def _safety_loops(state: State, terms: list[Term], b: Builder) -> int:
-    """Letters on which a disjunctive state may loop on itself with every mark.
-
-    If a disjunct ``N`` of the state is a conjunction of ``G b`` (``b``
-    propositional), its one term loops on ``N`` without promises, and no other term
-    leads to ``N`` or a stronger conjunction, then a run that stays in the state
-    forever keeps the ``N`` thread alive from the moment it entered, and that thread
-    is accepting. On ``N``'s letters the state can therefore loop to itself,
-    keeping all its disjuncts, as an accepting edge (``F a | G b`` is then 3 states).
-    """
-    if len(state) < 2:
-        return 0
-    loops = 0
-    for n in state:
-        if not n or not all(c.op is Op.G and c.children[0].is_propositional() for c in n):
-            continue
-        # The loop letters are those of N's OWN term: the merged term of the state
-        # that leads to N may also carry letters of other disjuncts (F(X G b) leads
-        # to G b on letters where b fails), on which the N thread is dead.
-        own = b.expand_state(n)
-        if len(own) != 1 or own[0][1] != 0 or own[0][2] != n:
-            continue
-        if any(n <= t[2] and not (t[2] == n and t[1] == 0) for t in terms):
-            continue
-        loops |= own[0][0]
-    return loops
-
-
-def state_edges(
-    terms: list[Term], loops: int = 0, state: State | None = None
-) -> list[tuple[int, int, State]]:
-    """Edges ``(letters, promises, destination)`` of a state from its expansion.
-
-    On each letter class, for each promise set ``P`` of an applicable term (and each
-    union of such sets), one edge
-    goes to the disjunction of the obligations of every applicable term whose promises
-    are included in ``P`` (Couvreur's construction): the run keeps every alternative
-    that is at least as good for acceptance, which merges states that a per-term
-    construction would keep apart.
-    """
-    out: list[tuple[int, int, State]] = []
-    for letters, idx in _classes(terms):
-        ps = {terms[i][1] for i in idx}
-        if letters & loops:
-            every = _antichain([terms[i][2] for i in idx])
-            if every == state and letters & ~loops == 0:
-                out.append((letters, 0, every))
-                continue
-        # unions of promise sets: edges that keep more alternatives (sound for any set)
-        closed = set(ps)
-        for p in ps:
-            for q in list(closed):
-                closed.add(p | q)
-        if len(closed) <= MAX_PROMISE_SETS:
-            ps = closed
-        for p in ps:
-            dst = _antichain([terms[i][2] for i in idx if terms[i][1] & ~p == 0])
-            out.append((letters, p, dst))
-    return out
 
 
 def build_tgba(
@@ -384,8 +264,8 @@ def build_tgba(
     With ``or_states`` (the default) states are disjunctions of conjunctions, built
     by :func:`state_edges`; without, every term is its own edge to a conjunction.
     ``split`` (disjunctive states only) distributes lone disjunctions into disjuncts and
-    adds the accepting self-loops of :func:`_safety_loops`; it helps some formulas and
-    hurts others, so the translator tries both.
+    adds the accepting self-loops of :func:`~ltlfleet.automata.or_states.safety_loops`;
+    it helps some formulas and hurts others, so the translator tries both.
     With ``max_states > 0`` the construction gives up (returns None) beyond that size.
     ``builder`` shares the expansion tables between constructions over the same atoms.
     """
@@ -427,7 +307,7 @@ def _construct(
     """The raw edges ``(letters, promises, dst)`` and the states given safety loops."""
     start: State = frozenset((conjuncts(f),))
     if or_states:
-        start = _split(start) if split else start
+        start = split_state(start) if split else start
     ids: dict[State, int] = {start: 0}
     raw: RawEdges = []
     looped: dict[int, tuple[State, int]] = {}
@@ -439,12 +319,14 @@ def _construct(
         else:
             terms = simplify_terms([t for n in state for t in b.expand_state(n)])
         if or_states:
-            loops = _safety_loops(state, terms, b) if split and state not in no_loops else 0
+            loops = 0
+            if split and state not in no_loops:
+                loops = safety_loops(state, terms, b.expand_state)
             if loops:
                 looped[len(raw)] = (state, loops)
             edges = state_edges(terms, loops, state)
             if split:
-                edges = [(lt, p, _split(d)) for lt, p, d in edges]
+                edges = [(lt, p, split_state(d)) for lt, p, d in edges]
         else:
             edges = [(lt, p, frozenset((n,))) for lt, p, n in terms]
         out = []
@@ -464,10 +346,11 @@ def _construct(
 def _unsound_loops(raw: RawEdges, looped: dict[int, tuple[State, int]]) -> frozenset[State]:
     """States whose accepting safety loops could be taken by a run that does not stay.
 
-    The marks of a safety loop (see :func:`_safety_loops`) are justified only for a run
-    that stays in the state forever reading loop letters. That is the only way to take
-    the loop infinitely often when the state's SCC is the state alone and every edge
-    from the state back to itself is a loop edge (no promises, loop letters only).
+    The marks of a safety loop (see :func:`~ltlfleet.automata.or_states.safety_loops`) are
+    justified only for a run that stays in the state forever reading loop letters. That
+    is the only way to take the loop infinitely often when the state's SCC is the state
+    alone and every edge from the state back to itself is a loop edge (no promises, loop
+    letters only).
     """
     if not looped:
         return frozenset()

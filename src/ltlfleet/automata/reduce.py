@@ -208,8 +208,13 @@ def _matches(
     return True
 
 
-def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True) -> Tgba:
-    """Merge simulation-equivalent states and (forward relation) drop edges to little brothers."""
+def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True, pruned: bool = False) -> Tgba:
+    """Merge simulation-equivalent states and (forward relation) drop edges to little brothers.
+
+    ``pruned`` says that ``aut`` is its own :func:`prune_useless` (as every automaton
+    the translator reduces is); a quotient that merges and drops nothing then returns
+    ``aut`` itself without pruning it again.
+    """
     n = aut.num_states
     rep = list(range(n))
     for q in range(1, n):
@@ -236,6 +241,8 @@ def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True) -> Tgba:
         else:
             merged = merge_parallel(aut.edges[q])
         new_edges.append(_prune_brothers(merged, rel, aut.all_sets) if brothers else merged)
+    if pruned and not merging and all(a is b for a, b in zip(new_edges, aut.edges, strict=True)):
+        return aut
     keep_edges = tuple(new_edges)
     acc = frozenset(rep[q] for q in aut.accepting)
     out = Tgba(aut.num_atoms, aut.num_sets, rep[aut.initial], keep_edges, aut.state_based, acc)
@@ -285,7 +292,9 @@ def _prune_brothers(es: tuple[EdgeT, ...], rel: list[int], all_sets: int) -> tup
     return tuple(out) if changed else es
 
 
-def reduce_simulation(aut: Tgba, rounds: int = 4, *, reverse: bool = True) -> Tgba:
+def reduce_simulation(
+    aut: Tgba, rounds: int = 4, *, reverse: bool = True, pruned: bool = False
+) -> Tgba:
     """Alternate direct-simulation quotients (with little brothers) and reverse-simulation
     quotients until one of them changes nothing.
 
@@ -293,7 +302,8 @@ def reduce_simulation(aut: Tgba, rounds: int = 4, *, reverse: bool = True) -> Tg
     to merge (the largest simulation of the quotient is the one it inherits; pruned
     little brothers are matched by their big brothers), so a kind is computed again
     only after the other kind has changed the automaton: without ``reverse``, one
-    forward quotient is the fixpoint.
+    forward quotient is the fixpoint. ``pruned`` says that ``aut`` is its own
+    :func:`prune_useless` (saves pruning it again when a quotient changes nothing).
     """
     kinds = (True, False) if reverse else (True,)
     still = 0  # consecutive quotients that changed nothing
@@ -305,7 +315,7 @@ def reduce_simulation(aut: Tgba, rounds: int = 4, *, reverse: bool = True) -> Tg
         if rel is None:
             return aut
         before = _size(aut)
-        aut = quotient(aut, rel, brothers=forward)
+        aut = quotient(aut, rel, brothers=forward, pruned=pruned or step > 1)
         still = still + 1 if _size(aut) == before else 1
     return aut
 

@@ -66,6 +66,9 @@ class Builder:
         self.exp_memo: dict[Formula, list[Term]] = {}
         self.state_memo: dict[frozenset[Formula], list[Term]] = {}
         self.prefix_memo: dict[tuple[Formula, ...], list[Term]] = {}
+        # per disjunctive state: its terms; per (state, or_states, split, loops): its edges
+        self.or_memo: dict[State, list[Term]] = {}
+        self.edge_memo: dict[tuple[State, bool, bool, int], list[tuple[int, int, State]]] = {}
         self.full = self.space.full
         # BDD letter sets do not bound the terms of an expansion as 2**n letters do
         symbolic = isinstance(self.space, SymbolicSpace)
@@ -184,6 +187,35 @@ class Builder:
         hit = self.state_memo.get(state)
         if hit is None:
             hit = self.state_memo[state] = self._expand_state(state)
+        return hit
+
+    def state_terms(self, state: State) -> list[Term]:
+        """The expansion of a disjunctive state (read-only, memoised)."""
+        if len(state) == 1:
+            return self.expand_state(next(iter(state)))
+        hit = self.or_memo.get(state)
+        if hit is None:
+            hit = self.or_memo[state] = simplify_terms(
+                [t for n in state for t in self.expand_state(n)]
+            )
+        return hit
+
+    def state_edges(
+        self, state: State, *, or_states: bool, split: bool, loops: int
+    ) -> list[tuple[int, int, State]]:
+        """The edges ``(letters, promises, destination)`` of ``state`` (read-only, memoised):
+        the same state gets the same edges in every construction of this builder."""
+        key = (state, or_states, split, loops)
+        hit = self.edge_memo.get(key)
+        if hit is None:
+            terms = self.state_terms(state)
+            if not or_states:
+                hit = [(lt, p, frozenset((n,))) for lt, p, n in terms]
+            elif split:
+                hit = [(lt, p, split_state(d)) for lt, p, d in state_edges(terms, loops, state)]
+            else:
+                hit = state_edges(terms, loops, state)
+            self.edge_memo[key] = hit
         return hit
 
     def _expand_state(self, state: frozenset[Formula]) -> list[Term]:
@@ -314,21 +346,12 @@ def _construct(
     queue: deque[State] = deque([start])
     while queue:
         state = queue.popleft()
-        if len(state) == 1:
-            terms = b.expand_state(next(iter(state)))
-        else:
-            terms = simplify_terms([t for n in state for t in b.expand_state(n)])
-        if or_states:
-            loops = 0
-            if split and state not in no_loops:
-                loops = safety_loops(state, terms, b.expand_state)
+        loops = 0
+        if or_states and split and state not in no_loops:
+            loops = safety_loops(state, b.state_terms(state), b.expand_state)
             if loops:
                 looped[len(raw)] = (state, loops)
-            edges = state_edges(terms, loops, state)
-            if split:
-                edges = [(lt, p, split_state(d)) for lt, p, d in edges]
-        else:
-            edges = [(lt, p, frozenset((n,))) for lt, p, n in terms]
+        edges = b.state_edges(state, or_states=or_states, split=split, loops=loops)
         out = []
         for letters, p, nexts in edges:
             d = ids.get(nexts)

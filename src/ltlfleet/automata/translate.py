@@ -192,6 +192,8 @@ CANDIDATE_WORK_FACTOR = 4
 def _reduce_within_budget(candidates: list[Tgba], *, reverse: bool = True) -> list[Tgba]:
     """Simulation-reduced candidates, smallest first, while the stage's work budget lasts.
 
+    Every candidate must be its own :func:`prune_useless` (both stages pass pruned ones).
+
     The smallest candidate (by states, then edges) is always reduced; a later one is
     skipped when its work would exceed what is left of the budget.
     """
@@ -207,7 +209,7 @@ def _reduce_within_budget(candidates: list[Tgba], *, reverse: bool = True) -> li
         spent += work if out else 0
         reduced = done.get(c)
         if reduced is None:
-            reduced = done[c] = reduce_simulation(c, reverse=reverse)
+            reduced = done[c] = reduce_simulation(c, reverse=reverse, pruned=True)
         out.append(reduced)
     return out
 

@@ -94,3 +94,45 @@ def gf_conjunction(
     # state 0 is A (initial, accepting); state j + 1 is W_j
     edges = (row(0), *(row(i) for i in range(n)))
     return Buchi(atoms, frozenset({0}), frozenset({0}), edges, str(f))
+
+
+def gf_small(f: Formula) -> Buchi | None:
+    """The automaton the tableau pipeline builds for a conjunction of fewer than
+    ``MIN_CONJUNCTS`` G F literals, built directly (None for any other formula).
+
+    The tableau gives the same counter automaton, numbered its own way: the round goes
+    through the conjuncts in the order of their keys (the order in which the tableau
+    numbers their acceptance sets), state 0 is ``A`` (initial, accepting), state ``k``
+    is ``W_(n-k)`` for ``k = 1..n``, each state's edges by target, and atoms (bits) in
+    natural order. ``tests/automata/test_fairness_small.py`` checks that the HOA is
+    byte for byte that of the pipeline on every polarity pattern of up to 5 conjuncts
+    and on sampled ones up to 10 (and ``benchmarks/data/bench.ltl`` prints the same).
+    """
+    parts = f.children if f.op is Op.AND else (f,)
+    if len(parts) >= MIN_CONJUNCTS:
+        return None
+    lits = _gf_literals(f)
+    if lits is None:
+        return None
+    chain = [lit for _, lit in sorted(zip((p.key for p in parts), lits, strict=True))]
+    natural = sorted((a for a, _ in lits), key=lambda a: (_natural_key(a), a))
+    bit = {a: 1 << i for i, a in enumerate(natural)}
+    n = len(chain)
+
+    def row(i: int) -> tuple[Edge, ...]:
+        """Edges of ``W_i`` (seen the first ``i`` of the chain): to A, then W_(n-1)..W_i."""
+        edges = []
+        pos = neg = 0
+        cubes: list[tuple[int, int, int]] = []  # (dst, pos, neg)
+        for j in range(i, n):
+            a, yes = chain[j]
+            fail = (pos, neg | bit[a]) if yes else (pos | bit[a], neg)
+            cubes.append((n - j, *fail))
+            pos, neg = (pos | bit[a], neg) if yes else (pos, neg | bit[a])
+        cubes.append((0, pos, neg))
+        for dst, p, q in sorted(cubes):
+            edges.append(Edge(Guard((Cube(p, q),)), dst))
+        return tuple(edges)
+
+    edges = (row(0), *(row(n - k) for k in range(1, n + 1)))
+    return Buchi(tuple(natural), frozenset({0}), frozenset({0}), edges, str(f))

@@ -280,8 +280,6 @@ def simplify_terms(terms: list[Term]) -> list[Term]:
     return out
 
 
-
-
 def build_tgba(
     f: Formula,
     atoms: tuple[str, ...],

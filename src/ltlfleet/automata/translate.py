@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from ltlfleet.automata.abstract import abstract, concretize
 from ltlfleet.automata.buchi import Buchi, Edge, Guard
 from ltlfleet.automata.degeneralize import degeneralize, levels
-from ltlfleet.automata.fairness import gf_conjunction
+from ltlfleet.automata.fairness import gf_conjunction, gf_small
 from ltlfleet.automata.letters import LetterSpace, exclusive_letters
 from ltlfleet.automata.normal import fold_weak_untils, mk_and, mk_or, nnf
 from ltlfleet.automata.reduce import merge_initial, reduce_simulation
@@ -325,6 +325,11 @@ def translate(
     fair = gf_conjunction(f, groups)
     if fair is not None:
         return fair
+    small = None if symbolic else gf_small(f)
+    if small is not None:  # what the pipeline below builds for it, built directly
+        ab = alphabet(f, groups, budgets, symbolic=symbolic)  # the same budget check
+        if not ab.exclusive:
+            return small
     body, blocks = abstract(f)
     if not blocks:
         ab = alphabet(f, groups, budgets, symbolic=symbolic)

@@ -7,6 +7,8 @@ then an SCC that is reachable and carries every acceptance mark on its edges).
 
 from __future__ import annotations
 
+import importlib
+
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -241,3 +243,14 @@ def larger_tgbas(draw: st.DrawFn) -> Tgba:
 @given(larger_tgbas())
 def test_scc_ordered_refinement_finds_the_largest_simulation(aut: Tgba) -> None:
     assert simulation(aut) == _largest_simulation_naive(aut)
+
+
+@settings(max_examples=100, deadline=None)
+@given(larger_tgbas())
+def test_row_refinement_finds_the_largest_simulation(aut: Tgba) -> None:
+    reduce = importlib.import_module("ltlfleet.automata.reduce")
+    old, reduce.ROWS_STATES = reduce.ROWS_STATES, 0  # every automaton a row at a time
+    try:
+        assert simulation(aut) == _largest_simulation_naive(aut)
+    finally:
+        reduce.ROWS_STATES = old

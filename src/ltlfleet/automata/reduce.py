@@ -16,12 +16,17 @@ Two reductions follow (Somenzi & Bloem, CAV'00; Etessami, Wilke & Schuller):
 
 from __future__ import annotations
 
+from ltlfleet.automata.refine import MAX_LETTERS, refine_rows
 from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, prune_useless, sccs
 
 #: Above this many (pair x edge x edge) checks per refinement round the
 #: simulation is skipped; the automaton is then already far beyond what the
 #: benchmark formulas produce and the tableau is left as built.
 WORK_BUDGET = 4_000_000
+#: Above this many states (over at most ``refine.MAX_LETTERS`` letters) the largest
+#: simulation is computed a row at a time (:func:`ltlfleet.automata.refine.refine_rows`),
+#: which is faster there; below, pair by pair.
+ROWS_STATES = 32
 
 
 def simulation(aut: Tgba) -> list[int] | None:
@@ -113,6 +118,9 @@ def _refine(edges: tuple[tuple[EdgeT, ...], ...], rel: list[int]) -> list[int]:
     full = [rel[q] & ~(1 << q) for q in range(n)]
     if not any(full):
         return rel
+    letters = max((lt for es in edges for lt, _, _ in es), default=0)
+    if n > ROWS_STATES and letters.bit_length() <= MAX_LETTERS:
+        return refine_rows(edges, rel)  # the same relation, a row at a time
     again = [0] * n
     dirty = [0] * n
     pred, pred_bits, by_dst = _graph(edges)

@@ -16,7 +16,7 @@ Two reductions follow (Somenzi & Bloem, CAV'00; Etessami, Wilke & Schuller):
 
 from __future__ import annotations
 
-from ltlfleet.automata.refine import MAX_LETTERS, refine_rows
+from ltlfleet.automata.refine import MAX_LETTERS, initial_relation, refine_rows
 from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, prune_useless, sccs
 
 #: Above this many (pair x edge x edge) checks per refinement round the
@@ -31,17 +31,34 @@ ROWS_STATES = 32
 
 def simulation(aut: Tgba) -> list[int] | None:
     """For each state ``q`` the bit set of states that directly simulate it (or None if too big)."""
-    n = aut.num_states
-    edges = aut.edges
-    total = sum(len(es) for es in edges)
-    if total * total > WORK_BUDGET * 4:
+    if _too_big(aut):
         return None
-    acc = aut.accepting if aut.state_based else frozenset()
-    enabled = [0] * n
-    for q, es in enumerate(edges):
+    return _refine(aut.edges, _forward_start(aut))
+
+
+def _too_big(aut: Tgba) -> bool:
+    total = sum(len(es) for es in aut.edges)
+    return total * total > WORK_BUDGET * 4
+
+
+def _forward_start(aut: Tgba) -> list[int]:
+    """The relation the forward refinement starts from (enabled letters, acceptance)."""
+    enabled = [0] * aut.num_states
+    for q, es in enumerate(aut.edges):
         for letters, _, _ in es:
             enabled[q] |= letters
-    return _refine(edges, _initial_relation(enabled, acc, None))
+    return initial_relation(enabled, aut.accepting if aut.state_based else frozenset(), None)
+
+
+def _backward_start(aut: Tgba) -> list[int]:
+    """The relation the reverse refinement starts from (entering letters, acceptance,
+    initial state)."""
+    entering = [0] * aut.num_states
+    for es in aut.edges:
+        for letters, _, d in es:
+            entering[d] |= letters
+    acc = aut.accepting if aut.state_based else frozenset()
+    return initial_relation(entering, acc, aut.initial)
 
 
 def reverse_simulation(aut: Tgba) -> list[int] | None:
@@ -52,53 +69,32 @@ def reverse_simulation(aut: Tgba) -> list[int] | None:
     edges ``p' --L',M'--> r`` with ``M`` included in ``M'`` and ``p'`` reverse-simulating
     ``p``. States that reverse-simulate each other can be merged.
     """
-    n = aut.num_states
-    total = sum(len(es) for es in aut.edges)
-    if total * total > WORK_BUDGET * 4:
+    if _too_big(aut):
         return None
-    incoming: list[list[EdgeT]] = [[] for _ in range(n)]
+    return _reverse(aut, _backward_start(aut))
+
+
+def _reverse(aut: Tgba, start: list[int]) -> list[int]:
+    incoming: list[list[EdgeT]] = [[] for _ in range(aut.num_states)]
     for p, es in enumerate(aut.edges):
         for letters, m, d in es:
             incoming[d].append((letters, m, p))
-    back = tuple(merge_parallel(es) for es in incoming)
-    acc = aut.accepting if aut.state_based else frozenset()
-    entering = [0] * n
-    for q, es in enumerate(back):
-        for letters, _, _ in es:
-            entering[q] |= letters
-    return _refine(back, _initial_relation(entering, acc, aut.initial))
+    return _refine(tuple(merge_parallel(es) for es in incoming), start)
 
 
-def _initial_relation(enabled: list[int], acc: frozenset[int], initial: int | None) -> list[int]:
-    """Per state ``q``, the states ``r`` with ``enabled[q]`` included in ``enabled[r]``
-    and ``q`` accepting only if ``r`` is (and, with ``initial``, ``q`` initial only if
-    ``r`` is ``q``): the relation the refinement starts from.
-
-    States are grouped by their letter set, so the inclusions are tested once per pair
-    of distinct sets rather than per pair of states.
-    """
-    by_letters: dict[int, int] = {}
-    acc_bits = 0
-    for r, e in enumerate(enabled):
-        by_letters[e] = by_letters.get(e, 0) | 1 << r
-        if r in acc:
-            acc_bits |= 1 << r
-    above: dict[int, int] = {}
-    rel = []
-    for q, e in enumerate(enabled):
-        bits = above.get(e)
-        if bits is None:
-            bits = 0
-            for e2, b2 in by_letters.items():
-                if not e & ~e2:
-                    bits |= b2
-            above[e] = bits
-        if q in acc:
-            bits &= acc_bits
-        if q == initial:
-            bits &= 1 << q
-        rel.append(bits)
-    return rel
+def _inert(aut: Tgba, start: list[int], forward: bool) -> bool:
+    """Whether the quotient of the pruned ``aut`` by its largest simulation of this kind
+    changes nothing, decided on the relation the refinement starts from (which
+    contains that simulation): no two states simulate each other there, and (forward)
+    no edge loses letters to a big brother there."""
+    for q, row in enumerate(start):
+        others = row & ~(1 << q)
+        while others:
+            low = others & -others
+            others ^= low
+            if start[low.bit_length() - 1] >> q & 1:
+                return False
+    return not forward or all(_prune_brothers(es, start, aut.all_sets) is es for es in aut.edges)
 
 
 def _refine(edges: tuple[tuple[EdgeT, ...], ...], rel: list[int]) -> list[int]:
@@ -319,11 +315,16 @@ def reduce_simulation(
     while still < len(kinds) and step < 2 * rounds:
         forward = kinds[step % len(kinds)]
         step += 1
-        rel = simulation(aut) if forward else reverse_simulation(aut)
-        if rel is None:
+        if _too_big(aut):
             return aut
+        start = _forward_start(aut) if forward else _backward_start(aut)
+        known = pruned or step > 1  # aut is its own prune_useless
+        if known and _inert(aut, start, forward):
+            still += 1  # the quotient would return aut itself
+            continue
+        rel = _refine(aut.edges, start) if forward else _reverse(aut, start)
         before = _size(aut)
-        aut = quotient(aut, rel, brothers=forward, pruned=pruned or step > 1)
+        aut = quotient(aut, rel, brothers=forward, pruned=known)
         still = still + 1 if _size(aut) == before else 1
     return aut
 

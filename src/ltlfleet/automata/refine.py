@@ -1,4 +1,7 @@
-"""Largest direct simulation, a whole relation row at a time (bit-parallel over states).
+"""Largest direct simulation: the starting relation, and a row-at-a-time refinement.
+
+:func:`initial_relation` is the relation every refinement of
+:mod:`ltlfleet.automata.reduce` starts from.
 
 :func:`refine_rows` computes what :func:`ltlfleet.automata.reduce._refine` computes
 (the largest simulation contained in a starting relation, see there), for automata
@@ -22,6 +25,38 @@ from ltlfleet.automata.tgba import EdgeT, sccs
 
 #: Letters (bits of the letter sets) up to which :func:`refine_rows` applies.
 MAX_LETTERS = 64
+
+
+def initial_relation(enabled: list[int], acc: frozenset[int], initial: int | None) -> list[int]:
+    """Per state ``q``, the states ``r`` with ``enabled[q]`` included in ``enabled[r]``
+    and ``q`` accepting only if ``r`` is (and, with ``initial``, ``q`` initial only if
+    ``r`` is ``q``): the relation the refinement starts from.
+
+    States are grouped by their letter set, so the inclusions are tested once per pair
+    of distinct sets rather than per pair of states.
+    """
+    by_letters: dict[int, int] = {}
+    acc_bits = 0
+    for r, e in enumerate(enabled):
+        by_letters[e] = by_letters.get(e, 0) | 1 << r
+        if r in acc:
+            acc_bits |= 1 << r
+    above: dict[int, int] = {}
+    rel = []
+    for q, e in enumerate(enabled):
+        bits = above.get(e)
+        if bits is None:
+            bits = 0
+            for e2, b2 in by_letters.items():
+                if not e & ~e2:
+                    bits |= b2
+            above[e] = bits
+        if q in acc:
+            bits &= acc_bits
+        if q == initial:
+            bits &= 1 << q
+        rel.append(bits)
+    return rel
 
 
 class _Matcher:

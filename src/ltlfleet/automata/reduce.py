@@ -256,44 +256,36 @@ def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True, pruned: bool =
 def _prune_brothers(es: tuple[EdgeT, ...], rel: list[int], all_sets: int) -> tuple[EdgeT, ...]:
     """Remove from each edge the letters of edges to simulating targets with more marks.
 
+    ``es`` has one edge per (target, marks), as :func:`merge_parallel` leaves them.
     Returns ``es`` itself when nothing is removed.
     """
     if len(es) < 2:
         return es
-    by_dst: dict[int, dict[int, int]] = {}
-    for letters, m, d in es:
-        by_dst.setdefault(d, {})[m] = letters
-    out: list[EdgeT] = []
-    changed = False
-    for letters, m, d in es:
-        cover = 0
-        for d2, group in by_dst.items():
-            if d2 != d and not rel[d] >> d2 & 1:
+    dsts = multi = 0  # targets, and targets of several edges
+    for _, _, d in es:
+        if dsts >> d & 1:
+            multi |= 1 << d
+        dsts |= 1 << d
+    out: list[EdgeT] | None = None  # built from the first edge that loses letters
+    for i, e in enumerate(es):
+        letters, m, d = e
+        sim = rel[d] & dsts & ~(1 << d)  # the other targets that simulate d
+        if sim or multi >> d & 1:
+            cover = 0
+            for l2, m2, d2 in es:
+                if m & ~m2 or (m2 == m if d2 == d else not sim >> d2 & 1):
+                    continue
+                cover |= l2
+            rest = letters & ~cover
+            if rest != letters:
+                if out is None:
+                    out = list(es[:i])
+                if rest:
+                    out.append((rest, m, d))
                 continue
-            free = all_sets & ~m
-            if len(group) > (1 << free.bit_count()):
-                sup = 0  # enumerate the supersets m | sup of m within all_sets
-                while True:
-                    m2 = m | sup
-                    hit = group.get(m2)
-                    if hit is not None and (d2 != d or m2 != m):
-                        cover |= hit
-                    if sup == free:
-                        break
-                    sup = (sup - free) & free
-            else:
-                for m2, l2 in group.items():
-                    if m & ~m2 == 0 and (d2 != d or m2 != m):
-                        cover |= l2
-            if not letters & ~cover:
-                break
-        rest = letters & ~cover
-        if rest:
-            out.append((rest, m, d))
-            changed = changed or rest != letters
-        else:
-            changed = True
-    return tuple(out) if changed else es
+        if out is not None:
+            out.append(e)
+    return es if out is None else tuple(out)
 
 
 def reduce_simulation(

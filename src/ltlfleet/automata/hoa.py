@@ -87,8 +87,14 @@ def to_hoa(nba: Buchi, *, name: str | None = None) -> str:
         props.append("deterministic")
     lines += _property_lines(props)
     lines.append("--BODY--")
+    labels: dict[int, str] = {}  # per guard object: the translator shares them between edges
     for q, edges in enumerate(nba.edges):
         lines.append(f"State: {q}" + (" {0}" if q in nba.accepting else ""))
-        lines.extend(f"[{hoa_label(e.guard)}] {e.dst}" for e in edges if e.guard.cubes)
+        for e in edges:
+            if e.guard.cubes:
+                label = labels.get(id(e.guard))
+                if label is None:
+                    label = labels[id(e.guard)] = hoa_label(e.guard)
+                lines.append(f"[{label}] {e.dst}")
     lines.append("--END--")
     return "\n".join(lines) + "\n"

@@ -237,13 +237,20 @@ def mk_m(a: Formula, b: Formula) -> Formula:
     return M(a, b)
 
 
+# Both rewrites are functions of the formula alone, and formulas are immortal
+# (hash-consed), so their results are kept across calls (and translations), as
+# ``logic.simplify`` keeps its own.
+_FOLDED: dict[Formula, Formula] = {}
+_NNF: dict[tuple[Formula, bool], Formula] = {}
+
+
 def fold_weak_untils(f: Formula, _memo: dict[Formula, Formula] | None = None) -> Formula:
     """``f`` (NNF) with the weak-until folds of :func:`_weak_untils` applied everywhere.
 
     Kept apart from :func:`nnf` because the folded formula is usually, not always,
     the smaller automaton: the translator tries both.
     """
-    memo = {} if _memo is None else _memo
+    memo = _FOLDED if _memo is None else _memo
     hit = memo.get(f)
     if hit is not None:
         return hit
@@ -278,7 +285,7 @@ def nnf(
     f: Formula, negate: bool = False, _memo: dict[tuple[Formula, bool], Formula] | None = None
 ) -> Formula:
     """``f`` (or ``!f`` when ``negate``) in negation normal form, lightly simplified."""
-    memo = {} if _memo is None else _memo
+    memo = _NNF if _memo is None else _memo
     key = (f, negate)
     hit = memo.get(key)
     if hit is not None:

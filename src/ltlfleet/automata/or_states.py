@@ -128,6 +128,7 @@ def state_edges(
     construction would keep apart.
     """
     out: list[tuple[int, int, State]] = []
+    dsts: dict[tuple[int, ...], State] = {}  # per set of chosen terms (classes share them)
     for letters, idx in letter_classes(terms):
         ps = {terms[i][1] for i in idx}
         if letters & loops:
@@ -143,6 +144,9 @@ def state_edges(
         if len(closed) <= MAX_PROMISE_SETS:
             ps = closed
         for p in ps:
-            dst = antichain([terms[i][2] for i in idx if terms[i][1] & ~p == 0])
+            chosen = tuple(i for i in idx if terms[i][1] & ~p == 0)
+            dst = dsts.get(chosen)
+            if dst is None:
+                dst = dsts[chosen] = antichain([terms[i][2] for i in chosen])
             out.append((letters, p, dst))
     return out

@@ -215,9 +215,9 @@ def _matches(
 def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True, pruned: bool = False) -> Tgba:
     """Merge simulation-equivalent states and (forward relation) drop edges to little brothers.
 
-    ``pruned`` says that ``aut`` is its own :func:`prune_useless` (as every automaton
-    the translator reduces is); a quotient that merges and drops nothing then returns
-    ``aut`` itself without pruning it again.
+    ``pruned`` says that ``aut`` is its own :func:`prune_useless` with its parallel
+    edges joined (as every automaton the translator reduces is); a quotient that merges
+    and drops nothing then returns ``aut`` itself without pruning it again.
     """
     n = aut.num_states
     rep = list(range(n))
@@ -243,14 +243,14 @@ def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True, pruned: bool =
             joined = [(lt, m, rep[d]) for p in members[q] for lt, m, d in aut.edges[p]]
             merged = merge_parallel(joined)
         else:
-            merged = merge_parallel(aut.edges[q])
+            merged = aut.edges[q] if pruned else merge_parallel(aut.edges[q])
         new_edges.append(_prune_brothers(merged, rel, aut.all_sets) if brothers else merged)
     if pruned and not merging and all(a is b for a, b in zip(new_edges, aut.edges, strict=True)):
         return aut
     keep_edges = tuple(new_edges)
     acc = frozenset(rep[q] for q in aut.accepting)
     out = Tgba(aut.num_atoms, aut.num_sets, rep[aut.initial], keep_edges, aut.state_based, acc)
-    return prune_useless(out)
+    return prune_useless(out, merged=True)
 
 
 def _prune_brothers(es: tuple[EdgeT, ...], rel: list[int], all_sets: int) -> tuple[EdgeT, ...]:
@@ -299,7 +299,7 @@ def reduce_simulation(
     little brothers are matched by their big brothers), so a kind is computed again
     only after the other kind has changed the automaton: without ``reverse``, one
     forward quotient is the fixpoint. ``pruned`` says that ``aut`` is its own
-    :func:`prune_useless` (saves pruning it again when a quotient changes nothing).
+    :func:`prune_useless`, edges joined (saves pruning it again when nothing changes).
     """
     kinds = (True, False) if reverse else (True,)
     still = 0  # consecutive quotients that changed nothing

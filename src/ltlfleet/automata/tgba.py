@@ -118,8 +118,12 @@ def scc_info(aut: Tgba) -> tuple[list[int], list[int], list[bool]]:
     return comp, marks, cyclic
 
 
-def restrict(aut: Tgba, keep: list[bool]) -> Tgba:
-    """The sub-automaton on states with ``keep[s]``, renumbered from the initial state (BFS)."""
+def restrict(aut: Tgba, keep: list[bool], *, merged: bool = False) -> Tgba:
+    """The sub-automaton on states with ``keep[s]``, renumbered from the initial state (BFS).
+
+    Parallel edges are joined (:func:`merge_parallel`) unless ``merged`` says that every
+    state's edges already are (renumbering and dropping states cannot make new ones).
+    """
     if not keep[aut.initial]:
         return Tgba(aut.num_atoms, aut.num_sets, 0, ((),), aut.state_based, frozenset())
     order = [aut.initial]
@@ -133,9 +137,15 @@ def restrict(aut: Tgba, keep: list[bool]) -> Tgba:
                 new[d] = len(order)
                 order.append(d)
     if len(order) == aut.num_states and all(s == i for i, s in enumerate(order)):
+        if merged:
+            return aut
         edges = tuple(merge_parallel(es) for es in aut.edges)  # numbering unchanged
         if aut.initial == 0 and all(a is b for a, b in zip(edges, aut.edges, strict=True)):
             return aut
+    elif merged:
+        edges = tuple(
+            tuple((lt, m, new[d]) for lt, m, d in aut.edges[s] if d in new) for s in order
+        )
     else:
         edges = tuple(
             merge_parallel([(lt, m, new[d]) for lt, m, d in aut.edges[s] if d in new])
@@ -145,8 +155,11 @@ def restrict(aut: Tgba, keep: list[bool]) -> Tgba:
     return Tgba(aut.num_atoms, aut.num_sets, 0, edges, aut.state_based, acc)
 
 
-def prune_useless(aut: Tgba) -> Tgba:
-    """Drop unreachable states and states from which no accepting cycle is reachable."""
+def prune_useless(aut: Tgba, *, merged: bool = False) -> Tgba:
+    """Drop unreachable states and states from which no accepting cycle is reachable.
+
+    ``merged``: the edges are already joined by (target, marks) (see :func:`restrict`).
+    """
     comp, marks, cyclic = scc_info(aut)
     ncomp = len(marks)
     good = [cyclic[c] and marks[c] == aut.all_sets for c in range(ncomp)]
@@ -161,7 +174,7 @@ def prune_useless(aut: Tgba) -> Tgba:
         if not live[c] and any(live[d] for d in succ_comp[c]):
             live[c] = True
     keep = [live[comp[s]] for s in range(aut.num_states)]
-    return restrict(aut, keep)
+    return restrict(aut, keep, merged=merged)
 
 
 def letter_blocks(auts: list[Tgba], limit: int) -> tuple[int, ...] | None:

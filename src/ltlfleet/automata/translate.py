@@ -173,7 +173,9 @@ def _reduced_tgbas(
         if blocks is not None:
             raw = [compress(t, blocks) for t in raw]
     out: list[Tgba] = []
-    for reduced in _reduce_within_budget([prune_useless(t) for t in raw], reverse=TGBA_REVERSE):
+    # the tableau joins parallel edges (block sets of BDD guards are joined again)
+    pruned = [prune_useless(t, merged=not ab.symbolic) for t in raw]
+    for reduced in _reduce_within_budget(pruned, reverse=TGBA_REVERSE):
         if all(reduced != o for o in out):
             out.append(reduced)
     return out, blocks
@@ -360,7 +362,8 @@ def _translate(f: Formula, ab: Alphabet, *, simplify: bool) -> Buchi:
             if rank is not None and key in built:
                 continue
             built.add(key)
-            ba = prune_useless(degeneralize(tgba, entry=entry, rank=rank, prepared=lv))
+            ba = degeneralize(tgba, entry=entry, rank=rank, prepared=lv)
+            ba = prune_useless(ba, merged=True)
             # the default order always competes; of the others, the smallest few
             if rank is None and all(ba != o for o in finalists):
                 finalists.append(ba)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from ltlfleet.automata.tgba import sccs
 from ltlfleet.logic.formula import TRUE, Formula, Op
 
 Term = tuple[int, int, frozenset[Formula]]  # (letters, promise mask, next obligations)
@@ -150,3 +151,31 @@ def state_edges(
                 dst = dsts[chosen] = antichain([terms[i][2] for i in chosen])
             out.append((letters, p, dst))
     return out
+
+
+RawEdges = list[list[tuple[int, int, int]]]  # per state: (letters, promises, target)
+
+
+def unsound_loops(raw: RawEdges, looped: dict[int, tuple[State, int]]) -> frozenset[State]:
+    """States whose accepting safety loops could be taken by a run that does not stay.
+
+    The marks of a safety loop (see :func:`~ltlfleet.automata.or_states.safety_loops`) are
+    justified only for a run that stays in the state forever reading loop letters. That
+    is the only way to take the loop infinitely often when the state's SCC is the state
+    alone and every edge from the state back to itself is a loop edge (no promises, loop
+    letters only).
+    """
+    if not looped:
+        return frozenset()
+    succ = [[d for _, _, d in es] for es in raw]
+    comp = sccs(len(raw), succ)
+    size: dict[int, int] = {}
+    for c in comp:
+        size[c] = size.get(c, 0) + 1
+    bad = []
+    for s, (state, loops) in looped.items():
+        alone = size[comp[s]] == 1
+        clean = all(p == 0 and lt & ~loops == 0 for lt, p, d in raw[s] if d == s)
+        if not (alone and clean):
+            bad.append(state)
+    return frozenset(bad)

@@ -28,15 +28,17 @@ from ltlfleet.automata.letters import LetterSpace
 from ltlfleet.automata.normal import is_gf, mk_and, mk_or
 from ltlfleet.automata.or_states import EMPTY as _EMPTY
 from ltlfleet.automata.or_states import (
+    RawEdges,
     State,
     Term,
     conjuncts,
     safety_loops,
     split_state,
     state_edges,
+    unsound_loops,
 )
 from ltlfleet.automata.symbolic import SymbolicSpace
-from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, sccs
+from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel
 from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
 from ltlfleet.logic.formula import FALSE, Formula, Op
 from ltlfleet.logic.implication import is_universal
@@ -69,6 +71,7 @@ class Builder:
         # per disjunctive state: its terms; per (state, or_states, split, loops): its edges
         self.or_memo: dict[State, list[Term]] = {}
         self.edge_memo: dict[tuple[State, bool, bool, int], list[tuple[int, int, State]]] = {}
+        self.split_memo: dict[State, State] = {}
         self.full = self.space.full
         # BDD letter sets do not bound the terms of an expansion as 2**n letters do
         symbolic = isinstance(self.space, SymbolicSpace)
@@ -208,14 +211,23 @@ class Builder:
         key = (state, or_states, split, loops)
         hit = self.edge_memo.get(key)
         if hit is None:
-            terms = self.state_terms(state)
             if not or_states:
-                hit = [(lt, p, frozenset((n,))) for lt, p, n in terms]
-            elif split:
-                hit = [(lt, p, split_state(d)) for lt, p, d in state_edges(terms, loops, state)]
-            else:
-                hit = state_edges(terms, loops, state)
+                hit = [(lt, p, frozenset((n,))) for lt, p, n in self.state_terms(state)]
+            else:  # Couvreur's edges, shared by the split and unsplit constructions
+                hit = self.edge_memo.get((state, True, False, loops))
+                if hit is None:
+                    hit = state_edges(self.state_terms(state), loops, state)
+                    self.edge_memo[(state, True, False, loops)] = hit
+                if split:
+                    hit = [(lt, p, self.split(d)) for lt, p, d in hit]
             self.edge_memo[key] = hit
+        return hit
+
+    def split(self, state: State) -> State:
+        """:func:`~ltlfleet.automata.or_states.split_state`, memoised."""
+        hit = self.split_memo.get(state)
+        if hit is None:
+            hit = self.split_memo[state] = split_state(state)
         return hit
 
     def _expand_state(self, state: frozenset[Formula]) -> list[Term]:
@@ -310,7 +322,7 @@ def build_tgba(
         if built is None:
             return None
         raw, looped = built
-        bad = _unsound_loops(raw, looped)
+        bad = unsound_loops(raw, looped)
         if not bad:
             break
         no_loops |= bad
@@ -322,7 +334,6 @@ def build_tgba(
     return Tgba(len(atoms), k, 0, edges_t)
 
 
-RawEdges = list[list[tuple[int, int, int]]]
 
 
 def _construct(
@@ -362,28 +373,3 @@ def _construct(
             out.append((letters, p, d))
         raw.append(out)
     return raw, looped
-
-
-def _unsound_loops(raw: RawEdges, looped: dict[int, tuple[State, int]]) -> frozenset[State]:
-    """States whose accepting safety loops could be taken by a run that does not stay.
-
-    The marks of a safety loop (see :func:`~ltlfleet.automata.or_states.safety_loops`) are
-    justified only for a run that stays in the state forever reading loop letters. That
-    is the only way to take the loop infinitely often when the state's SCC is the state
-    alone and every edge from the state back to itself is a loop edge (no promises, loop
-    letters only).
-    """
-    if not looped:
-        return frozenset()
-    succ = [[d for _, _, d in es] for es in raw]
-    comp = sccs(len(raw), succ)
-    size: dict[int, int] = {}
-    for c in comp:
-        size[c] = size.get(c, 0) + 1
-    bad = []
-    for s, (state, loops) in looped.items():
-        alone = size[comp[s]] == 1
-        clean = all(p == 0 and lt & ~loops == 0 for lt, p, d in raw[s] if d == s)
-        if not (alone and clean):
-            bad.append(state)
-    return frozenset(bad)

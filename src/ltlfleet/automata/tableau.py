@@ -68,10 +68,13 @@ class Builder:
         self.exp_memo: dict[Formula, list[Term]] = {}
         self.state_memo: dict[frozenset[Formula], list[Term]] = {}
         self.prefix_memo: dict[tuple[Formula, ...], list[Term]] = {}
-        # per disjunctive state: its terms; per (state, or_states, split, loops): its edges
-        self.or_memo: dict[State, list[Term]] = {}
-        self.edge_memo: dict[tuple[State, bool, bool, int], list[tuple[int, int, State]]] = {}
-        self.split_memo: dict[State, State] = {}
+        # per disjunctive state: its terms; per (state, or_states, split, loops): its edges.
+        # Keyed by the state's disjuncts in iteration order: equal frozensets may iterate
+        # differently, and the order of the terms (hence of the edges and the state
+        # numbering) follows it.
+        self.or_memo: dict[tuple[frozenset[Formula], ...], list[Term]] = {}
+        self.edge_memo: dict[tuple[object, ...], list[tuple[int, int, State]]] = {}
+        self.split_memo: dict[tuple[frozenset[Formula], ...], State] = {}
         self.full = self.space.full
         # BDD letter sets do not bound the terms of an expansion as 2**n letters do
         symbolic = isinstance(self.space, SymbolicSpace)
@@ -196,9 +199,10 @@ class Builder:
         """The expansion of a disjunctive state (read-only, memoised)."""
         if len(state) == 1:
             return self.expand_state(next(iter(state)))
-        hit = self.or_memo.get(state)
+        order = tuple(state)
+        hit = self.or_memo.get(order)
         if hit is None:
-            hit = self.or_memo[state] = simplify_terms(
+            hit = self.or_memo[order] = simplify_terms(
                 [t for n in state for t in self.expand_state(n)]
             )
         return hit
@@ -208,16 +212,17 @@ class Builder:
     ) -> list[tuple[int, int, State]]:
         """The edges ``(letters, promises, destination)`` of ``state`` (read-only, memoised):
         the same state gets the same edges in every construction of this builder."""
-        key = (state, or_states, split, loops)
+        order = tuple(state)
+        key = (order, or_states, split, loops)
         hit = self.edge_memo.get(key)
         if hit is None:
             if not or_states:
                 hit = [(lt, p, frozenset((n,))) for lt, p, n in self.state_terms(state)]
             else:  # Couvreur's edges, shared by the split and unsplit constructions
-                hit = self.edge_memo.get((state, True, False, loops))
+                hit = self.edge_memo.get((order, True, False, loops))
                 if hit is None:
                     hit = state_edges(self.state_terms(state), loops, state)
-                    self.edge_memo[(state, True, False, loops)] = hit
+                    self.edge_memo[(order, True, False, loops)] = hit
                 if split:
                     hit = [(lt, p, self.split(d)) for lt, p, d in hit]
             self.edge_memo[key] = hit
@@ -225,9 +230,10 @@ class Builder:
 
     def split(self, state: State) -> State:
         """:func:`~ltlfleet.automata.or_states.split_state`, memoised."""
-        hit = self.split_memo.get(state)
+        order = tuple(state)
+        hit = self.split_memo.get(order)
         if hit is None:
-            hit = self.split_memo[state] = split_state(state)
+            hit = self.split_memo[order] = split_state(state)
         return hit
 
     def _expand_state(self, state: frozenset[Formula]) -> list[Term]:

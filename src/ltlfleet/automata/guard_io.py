@@ -18,6 +18,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 
 from ltlfleet.automata.buchi import Buchi, Cube, Guard
+from ltlfleet.automata.letters import _atom_masks
 from ltlfleet.logic import Formula, Op, nnf, to_spot
 from ltlfleet.logic.printer import quote_atom
 
@@ -141,19 +142,77 @@ def _covers(cubes: list[_Cube]) -> bool:
     return _covers(pos) and _covers(neg)
 
 
+#: Up to this many atoms the property flags are decided on truth tables (letter sets).
+_TABLE_ATOMS = 12
+
+
+def _tables(nba: Buchi) -> list[list[tuple[int, int]]] | None:
+    """Per state, ``(dst, letter set)`` of each edge, or None beyond ``_TABLE_ATOMS`` atoms."""
+    n = len(nba.atoms)
+    if n > _TABLE_ATOMS:
+        return None
+    masks = _atom_masks(n)
+    full = (1 << (1 << n)) - 1
+    known: dict[Cube, int] = {}
+    out = []
+    for edges in nba.edges:
+        row = []
+        for e in edges:
+            letters = 0
+            for c in e.guard.cubes:
+                s = known.get(c)
+                if s is None:
+                    if (c.pos | c.neg) >> n:
+                        return None  # a literal on no atom: leave it to the cube test
+                    s = full
+                    for i in range(n):
+                        if c.pos >> i & 1:
+                            s &= masks[i]
+                        elif c.neg >> i & 1:
+                            s &= ~masks[i]
+                    known[c] = s
+                letters |= s
+            row.append((e.dst, letters))
+        out.append(row)
+    return out
+
+
 def is_complete(nba: Buchi) -> bool:
     """Every state has a successor on every letter (and there is an initial state)."""
     if not nba.initial:
         return False
+    tables = _tables(nba)
+    if tables is not None:
+        full = (1 << (1 << len(nba.atoms))) - 1
+        return all(_union(row) == full for row in tables)
     return all(
         _covers([(c.pos, c.neg) for e in edges for c in e.guard.cubes]) for edges in nba.edges
     )
+
+
+def _union(row: list[tuple[int, int]]) -> int:
+    out = 0
+    for _, letters in row:
+        out |= letters
+    return out
 
 
 def is_deterministic(nba: Buchi) -> bool:
     """At most one initial state and at most one successor per state and letter."""
     if len(nba.initial) > 1:
         return False
+    tables = _tables(nba)
+    if tables is not None:
+        for row in tables:
+            by_dst: dict[int, int] = {}
+            for d, letters in row:
+                by_dst[d] = by_dst.get(d, 0) | letters
+            seen = 0
+            for letters in by_dst.values():
+                if letters & seen:
+                    return False
+                seen |= letters
+        return True
     for edges in nba.edges:
         items = [(e.dst, c.pos, c.neg) for e in edges for c in e.guard.cubes]
         for i, (d1, p1, n1) in enumerate(items):

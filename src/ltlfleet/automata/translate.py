@@ -27,17 +27,17 @@ from dataclasses import dataclass
 
 from ltlfleet.automata.abstract import abstract, concretize
 from ltlfleet.automata.buchi import Buchi, Edge, Guard
+from ltlfleet.automata.containment import drop_trivial
 from ltlfleet.automata.degeneralize import degeneralize, levels
 from ltlfleet.automata.fairness import gf_conjunction, gf_small
 from ltlfleet.automata.letters import LetterSpace, exclusive_letters
-from ltlfleet.automata.normal import fold_weak_untils, mk_and, mk_or, nnf
+from ltlfleet.automata.normal import fold_weak_untils, nnf
 from ltlfleet.automata.reduce import merge_initial, reduce_simulation
 from ltlfleet.automata.symbolic import SymbolicSpace
 from ltlfleet.automata.tableau import Builder, build_tgba
 from ltlfleet.automata.tgba import Tgba, compress, letter_blocks, prune_useless, unpack
-from ltlfleet.automata.witness import constant_letters
 from ltlfleet.limits import DEFAULT_BUDGETS, Budgets, check
-from ltlfleet.logic.formula import FALSE, TRUE, Formula, Op
+from ltlfleet.logic.formula import Formula, Op
 from ltlfleet.logic.implication import is_eventual, is_universal
 
 #: Disjunctive states are tried only below this many per-term states (time bound).
@@ -161,7 +161,7 @@ def _reduced_tgbas(
     constructions (see :func:`_variants`).
     """
     atoms = ab.atoms
-    g = _drop_trivial(nnf(_simplify(f) if simplify else f), ab)
+    g = drop_trivial(nnf(_simplify(f) if simplify else f), ab.atoms, ab.space, ab.budgets)
     raw: list[Tgba] = []
     for h in dict.fromkeys((fold_weak_untils(g), g)):
         raw += _variants(h, ab)
@@ -239,53 +239,6 @@ def _variants(g: Formula, ab: Alphabet) -> list[Tgba]:
 
 #: From this many atoms on, letter sets are compressed to the blocks the guards use.
 COMPRESS_ATOMS = 9
-
-#: Subformulas up to this size are checked for validity / unsatisfiability.
-TRIVIAL_CHECK_SIZE = 40
-
-
-def _empty(h: Formula, ab: Alphabet, builder: Builder) -> bool:
-    """Whether the NNF formula ``h`` is unsatisfiable (its tableau has no accepting cycle).
-
-    ``builder`` may be shared by the checks of one formula: its promise numbering then
-    spans them all, which renames acceptance sets but decides emptiness the same way.
-    """
-    if constant_letters(h, ab.space, builder.atom_index):
-        return False  # satisfied by a constant word: no tableau needed
-    tgba = build_tgba(h, ab.atoms, or_states=False, max_states=64, builder=builder)
-    if tgba is None:
-        return False
-    return not any(prune_useless(tgba).edges)
-
-
-def _drop_trivial(g: Formula, ab: Alphabet) -> Formula:
-    """Remove conjuncts implied by the others and disjuncts implying the others.
-
-    The syntactic simplifier misses some (``(X a U b) | !X(a U (a & b))`` is valid;
-    ``(G F a & F b) | (G F !a & F c)`` is implied by ``F b & F c``); the tableau
-    of ``rest & !c`` (resp. ``d & !rest``) decides each case exactly.
-    """
-    if g.size() > TRIVIAL_CHECK_SIZE or g.is_propositional():
-        return g
-    builder = Builder(ab.atoms, space=ab.space, budgets=ab.budgets)
-    if g.op is Op.OR and _empty(nnf(g, True), ab, builder):
-        return TRUE
-    if g.op not in (Op.AND, Op.OR):
-        return g
-    conj = g.op is Op.AND
-    kept = list(g.children)
-    for c in g.children:
-        if c.is_propositional():
-            continue
-        rest = [k for k in kept if k is not c]
-        # a conjunct is redundant if rest & !c is unsatisfiable, a disjunct if c & !rest is
-        negated = [nnf(c, True), *rest] if conj else [c, *(nnf(k, True) for k in rest)]
-        if _empty(mk_and(*negated), ab, builder):
-            kept = rest
-    if not kept:
-        return TRUE if conj else FALSE
-    return mk_and(*kept) if conj else mk_or(*kept)
-
 
 def _has_suspendable_or(g: Formula) -> bool:
     return any(

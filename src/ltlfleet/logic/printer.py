@@ -69,12 +69,24 @@ def _level(f: Formula) -> int:
     return _LEVEL.get(f.op, _ATOMIC)
 
 
+#: The texts of the formulas printed last (``translate`` names its automaton after the
+#: formula, and the CLI prints the same name again): formulas are immutable.
+_RECENT: dict[Formula, str] = {}
+_RECENT_SIZE = 256
+
+
 def to_spot(f: Formula) -> str:
     """``f`` in Spot syntax, e.g. ``G(a -> F b)``."""
+    hit = _RECENT.get(f)
+    if hit is not None:
+        return hit
     memo: dict[Formula, str] = {}
     for g in f.subformulas():  # children first: no recursion, any depth
         memo[g] = _show(g, memo)
-    return memo[f]
+    if len(_RECENT) >= _RECENT_SIZE:
+        _RECENT.clear()
+    _RECENT[f] = text = memo[f]
+    return text
 
 
 def _wrap(child: Formula, memo: dict[Formula, str], parens: bool) -> str:

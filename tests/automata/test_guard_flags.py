@@ -45,10 +45,12 @@ def test_tables_and_cubes_give_the_same_flags() -> None:
         nba = _random_buchi(rng)
         tables = is_complete(nba), is_deterministic(nba)
         old, _guard_io._TABLE_ATOMS = _guard_io._TABLE_ATOMS, -1  # cubes only
+        _guard_io._LAST.clear()  # the tables of the last automaton are kept
         try:
             cubes = is_complete(nba), is_deterministic(nba)
         finally:
             _guard_io._TABLE_ATOMS = old
+            _guard_io._LAST.clear()
         assert tables == cubes, nba
         seen.add(tables)
     assert len(seen) == 4  # every combination of the two flags occurred

@@ -20,7 +20,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
-from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, scc_info
+from ltlfleet.automata.tgba import EdgeT, Tgba, scc_info
 
 
 def _order(relevant: int, rank: tuple[int, ...] | None) -> list[int]:
@@ -185,16 +185,18 @@ def degeneralize(
         return j
 
     get(aut.initial, enter(aut.initial, 0))
-    out_edges: list[list[EdgeT]] = []
+    out_edges: list[tuple[EdgeT, ...]] = []
     accepting: set[int] = set()
     while queue:
         q, lvl = queue.popleft()
-        src = ids[(q, lvl)]
+        src = ids[(q, lvl)]  # states are numbered in queue order: src == len(out_edges)
         o = orders[comp[q]]
         acc = o is not None and lvl == len(o)
         if acc:
             accepting.add(src)
-        out: list[EdgeT] = []
+        # edges to the same copy are joined as they come (what merge_parallel would do:
+        # first-seen order, empty letter sets dropped; a state's edges share one mark)
+        row: dict[int, int] = {}
         for letters, m, d in aut.edges[q]:
             if comp[d] != comp[q] or o is None or not o:
                 dl = enter(d, m) if comp[d] != comp[q] else (0 if o is None else top(d))
@@ -203,9 +205,9 @@ def degeneralize(
                 while j < len(o) and m >> o[j] & 1:
                     j += 1
                 dl = j
-            out.append((letters, 1 if acc else 0, get(d, dl)))
-        while len(out_edges) <= src:
-            out_edges.append([])
-        out_edges[src] = out
-    edges = tuple(merge_parallel(es) for es in out_edges)
-    return Tgba(aut.num_atoms, 1, 0, edges, True, frozenset(accepting))
+            t = get(d, dl)
+            if letters:
+                row[t] = row.get(t, 0) | letters
+        mark = 1 if acc else 0
+        out_edges.append(tuple((lt, mark, t) for t, lt in row.items()))
+    return Tgba(aut.num_atoms, 1, 0, tuple(out_edges), True, frozenset(accepting))

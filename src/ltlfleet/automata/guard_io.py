@@ -146,8 +146,19 @@ def _covers(cubes: list[_Cube]) -> bool:
 _TABLE_ATOMS = 12
 
 
+_LAST: list[tuple[Buchi, list[list[tuple[int, int]]] | None]] = []  # to_hoa asks twice
+
+
 def _tables(nba: Buchi) -> list[list[tuple[int, int]]] | None:
     """Per state, ``(dst, letter set)`` of each edge, or None beyond ``_TABLE_ATOMS`` atoms."""
+    if _LAST and _LAST[0][0] is nba:
+        return _LAST[0][1]
+    out = _build_tables(nba)
+    _LAST[:] = [(nba, out)]
+    return out
+
+
+def _build_tables(nba: Buchi) -> list[list[tuple[int, int]]] | None:
     n = len(nba.atoms)
     if n > _TABLE_ATOMS:
         return None

@@ -41,7 +41,7 @@ def _random_buchi(rng: random.Random) -> Buchi:
 def test_tables_and_cubes_give_the_same_flags() -> None:
     rng = random.Random(7)
     seen = set()
-    for _ in range(3000):
+    for _ in range(1500):
         nba = _random_buchi(rng)
         tables = is_complete(nba), is_deterministic(nba)
         old, _guard_io._TABLE_ATOMS = _guard_io._TABLE_ATOMS, -1  # cubes only

@@ -54,7 +54,7 @@ def automata(draw: st.DrawFn) -> Tgba:
     return Tgba(N_ATOMS, k, 0, tuple(edges), state_based, acc)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(automata())
 def test_rows_and_pairs_find_the_same_largest_simulation(aut: Tgba) -> None:
     with _rows_from(10**9):

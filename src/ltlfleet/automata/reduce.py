@@ -16,27 +16,49 @@ Two reductions follow (Somenzi & Bloem, CAV'00; Etessami, Wilke & Schuller):
 
 from __future__ import annotations
 
+from ltlfleet.automata.refine import MAX_LETTERS, initial_relation, refine_rows
 from ltlfleet.automata.tgba import EdgeT, Tgba, merge_parallel, prune_useless, sccs
 
 #: Above this many (pair x edge x edge) checks per refinement round the
 #: simulation is skipped; the automaton is then already far beyond what the
 #: benchmark formulas produce and the tableau is left as built.
 WORK_BUDGET = 4_000_000
+#: Above this many states (over at most ``refine.MAX_LETTERS`` letters) the largest
+#: simulation is computed a row at a time (:func:`ltlfleet.automata.refine.refine_rows`),
+#: which is faster there; below, pair by pair.
+ROWS_STATES = 32
 
 
 def simulation(aut: Tgba) -> list[int] | None:
     """For each state ``q`` the bit set of states that directly simulate it (or None if too big)."""
-    n = aut.num_states
-    edges = aut.edges
-    total = sum(len(es) for es in edges)
-    if total * total > WORK_BUDGET * 4:
+    if _too_big(aut):
         return None
-    acc = aut.accepting if aut.state_based else frozenset()
-    enabled = [0] * n
-    for q, es in enumerate(edges):
+    return _refine(aut.edges, _forward_start(aut))
+
+
+def _too_big(aut: Tgba) -> bool:
+    total = sum(len(es) for es in aut.edges)
+    return total * total > WORK_BUDGET * 4
+
+
+def _forward_start(aut: Tgba) -> list[int]:
+    """The relation the forward refinement starts from (enabled letters, acceptance)."""
+    enabled = [0] * aut.num_states
+    for q, es in enumerate(aut.edges):
         for letters, _, _ in es:
             enabled[q] |= letters
-    return _refine(edges, _initial_relation(enabled, acc, None))
+    return initial_relation(enabled, aut.accepting if aut.state_based else frozenset(), None)
+
+
+def _backward_start(aut: Tgba) -> list[int]:
+    """The relation the reverse refinement starts from (entering letters, acceptance,
+    initial state)."""
+    entering = [0] * aut.num_states
+    for es in aut.edges:
+        for letters, _, d in es:
+            entering[d] |= letters
+    acc = aut.accepting if aut.state_based else frozenset()
+    return initial_relation(entering, acc, aut.initial)
 
 
 def reverse_simulation(aut: Tgba) -> list[int] | None:
@@ -47,53 +69,32 @@ def reverse_simulation(aut: Tgba) -> list[int] | None:
     edges ``p' --L',M'--> r`` with ``M`` included in ``M'`` and ``p'`` reverse-simulating
     ``p``. States that reverse-simulate each other can be merged.
     """
-    n = aut.num_states
-    total = sum(len(es) for es in aut.edges)
-    if total * total > WORK_BUDGET * 4:
+    if _too_big(aut):
         return None
-    incoming: list[list[EdgeT]] = [[] for _ in range(n)]
+    return _reverse(aut, _backward_start(aut))
+
+
+def _reverse(aut: Tgba, start: list[int]) -> list[int]:
+    incoming: list[list[EdgeT]] = [[] for _ in range(aut.num_states)]
     for p, es in enumerate(aut.edges):
         for letters, m, d in es:
             incoming[d].append((letters, m, p))
-    back = tuple(merge_parallel(es) for es in incoming)
-    acc = aut.accepting if aut.state_based else frozenset()
-    entering = [0] * n
-    for q, es in enumerate(back):
-        for letters, _, _ in es:
-            entering[q] |= letters
-    return _refine(back, _initial_relation(entering, acc, aut.initial))
+    return _refine(tuple(merge_parallel(es) for es in incoming), start)
 
 
-def _initial_relation(enabled: list[int], acc: frozenset[int], initial: int | None) -> list[int]:
-    """Per state ``q``, the states ``r`` with ``enabled[q]`` included in ``enabled[r]``
-    and ``q`` accepting only if ``r`` is (and, with ``initial``, ``q`` initial only if
-    ``r`` is ``q``): the relation the refinement starts from.
-
-    States are grouped by their letter set, so the inclusions are tested once per pair
-    of distinct sets rather than per pair of states.
-    """
-    by_letters: dict[int, int] = {}
-    acc_bits = 0
-    for r, e in enumerate(enabled):
-        by_letters[e] = by_letters.get(e, 0) | 1 << r
-        if r in acc:
-            acc_bits |= 1 << r
-    above: dict[int, int] = {}
-    rel = []
-    for q, e in enumerate(enabled):
-        bits = above.get(e)
-        if bits is None:
-            bits = 0
-            for e2, b2 in by_letters.items():
-                if not e & ~e2:
-                    bits |= b2
-            above[e] = bits
-        if q in acc:
-            bits &= acc_bits
-        if q == initial:
-            bits &= 1 << q
-        rel.append(bits)
-    return rel
+def _inert(aut: Tgba, start: list[int], forward: bool) -> bool:
+    """Whether the quotient of the pruned ``aut`` by its largest simulation of this kind
+    changes nothing, decided on the relation the refinement starts from (which
+    contains that simulation): no two states simulate each other there, and (forward)
+    no edge loses letters to a big brother there."""
+    for q, row in enumerate(start):
+        others = row & ~(1 << q)
+        while others:
+            low = others & -others
+            others ^= low
+            if start[low.bit_length() - 1] >> q & 1:
+                return False
+    return not forward or all(_prune_brothers(es, start, aut.all_sets) is es for es in aut.edges)
 
 
 def _refine(edges: tuple[tuple[EdgeT, ...], ...], rel: list[int]) -> list[int]:
@@ -113,6 +114,9 @@ def _refine(edges: tuple[tuple[EdgeT, ...], ...], rel: list[int]) -> list[int]:
     full = [rel[q] & ~(1 << q) for q in range(n)]
     if not any(full):
         return rel
+    letters = max((lt for es in edges for lt, _, _ in es), default=0)
+    if n > ROWS_STATES and letters.bit_length() <= MAX_LETTERS:
+        return refine_rows(edges, rel)  # the same relation, a row at a time
     again = [0] * n
     dirty = [0] * n
     pred, pred_bits, by_dst = _graph(edges)
@@ -208,8 +212,13 @@ def _matches(
     return True
 
 
-def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True) -> Tgba:
-    """Merge simulation-equivalent states and (forward relation) drop edges to little brothers."""
+def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True, pruned: bool = False) -> Tgba:
+    """Merge simulation-equivalent states and (forward relation) drop edges to little brothers.
+
+    ``pruned`` says that ``aut`` is its own :func:`prune_useless` with its parallel
+    edges joined (as every automaton the translator reduces is); a quotient that merges
+    and drops nothing then returns ``aut`` itself without pruning it again.
+    """
     n = aut.num_states
     rep = list(range(n))
     for q in range(1, n):
@@ -234,58 +243,54 @@ def quotient(aut: Tgba, rel: list[int], *, brothers: bool = True) -> Tgba:
             joined = [(lt, m, rep[d]) for p in members[q] for lt, m, d in aut.edges[p]]
             merged = merge_parallel(joined)
         else:
-            merged = merge_parallel(aut.edges[q])
+            merged = aut.edges[q] if pruned else merge_parallel(aut.edges[q])
         new_edges.append(_prune_brothers(merged, rel, aut.all_sets) if brothers else merged)
+    if pruned and not merging and all(a is b for a, b in zip(new_edges, aut.edges, strict=True)):
+        return aut
     keep_edges = tuple(new_edges)
     acc = frozenset(rep[q] for q in aut.accepting)
     out = Tgba(aut.num_atoms, aut.num_sets, rep[aut.initial], keep_edges, aut.state_based, acc)
-    return prune_useless(out)
+    return prune_useless(out, merged=True)
 
 
 def _prune_brothers(es: tuple[EdgeT, ...], rel: list[int], all_sets: int) -> tuple[EdgeT, ...]:
     """Remove from each edge the letters of edges to simulating targets with more marks.
 
+    ``es`` has one edge per (target, marks), as :func:`merge_parallel` leaves them.
     Returns ``es`` itself when nothing is removed.
     """
     if len(es) < 2:
         return es
-    by_dst: dict[int, dict[int, int]] = {}
-    for letters, m, d in es:
-        by_dst.setdefault(d, {})[m] = letters
-    out: list[EdgeT] = []
-    changed = False
-    for letters, m, d in es:
-        cover = 0
-        for d2, group in by_dst.items():
-            if d2 != d and not rel[d] >> d2 & 1:
+    dsts = multi = 0  # targets, and targets of several edges
+    for _, _, d in es:
+        if dsts >> d & 1:
+            multi |= 1 << d
+        dsts |= 1 << d
+    out: list[EdgeT] | None = None  # built from the first edge that loses letters
+    for i, e in enumerate(es):
+        letters, m, d = e
+        sim = rel[d] & dsts & ~(1 << d)  # the other targets that simulate d
+        if sim or multi >> d & 1:
+            cover = 0
+            for l2, m2, d2 in es:
+                if m & ~m2 or (m2 == m if d2 == d else not sim >> d2 & 1):
+                    continue
+                cover |= l2
+            rest = letters & ~cover
+            if rest != letters:
+                if out is None:
+                    out = list(es[:i])
+                if rest:
+                    out.append((rest, m, d))
                 continue
-            free = all_sets & ~m
-            if len(group) > (1 << free.bit_count()):
-                sup = 0  # enumerate the supersets m | sup of m within all_sets
-                while True:
-                    m2 = m | sup
-                    hit = group.get(m2)
-                    if hit is not None and (d2 != d or m2 != m):
-                        cover |= hit
-                    if sup == free:
-                        break
-                    sup = (sup - free) & free
-            else:
-                for m2, l2 in group.items():
-                    if m & ~m2 == 0 and (d2 != d or m2 != m):
-                        cover |= l2
-            if not letters & ~cover:
-                break
-        rest = letters & ~cover
-        if rest:
-            out.append((rest, m, d))
-            changed = changed or rest != letters
-        else:
-            changed = True
-    return tuple(out) if changed else es
+        if out is not None:
+            out.append(e)
+    return es if out is None else tuple(out)
 
 
-def reduce_simulation(aut: Tgba, rounds: int = 4, *, reverse: bool = True) -> Tgba:
+def reduce_simulation(
+    aut: Tgba, rounds: int = 4, *, reverse: bool = True, pruned: bool = False
+) -> Tgba:
     """Alternate direct-simulation quotients (with little brothers) and reverse-simulation
     quotients until one of them changes nothing.
 
@@ -293,7 +298,8 @@ def reduce_simulation(aut: Tgba, rounds: int = 4, *, reverse: bool = True) -> Tg
     to merge (the largest simulation of the quotient is the one it inherits; pruned
     little brothers are matched by their big brothers), so a kind is computed again
     only after the other kind has changed the automaton: without ``reverse``, one
-    forward quotient is the fixpoint.
+    forward quotient is the fixpoint. ``pruned`` says that ``aut`` is its own
+    :func:`prune_useless`, edges joined (saves pruning it again when nothing changes).
     """
     kinds = (True, False) if reverse else (True,)
     still = 0  # consecutive quotients that changed nothing
@@ -301,11 +307,16 @@ def reduce_simulation(aut: Tgba, rounds: int = 4, *, reverse: bool = True) -> Tg
     while still < len(kinds) and step < 2 * rounds:
         forward = kinds[step % len(kinds)]
         step += 1
-        rel = simulation(aut) if forward else reverse_simulation(aut)
-        if rel is None:
+        if _too_big(aut):
             return aut
+        start = _forward_start(aut) if forward else _backward_start(aut)
+        known = pruned or step > 1  # aut is its own prune_useless
+        if known and _inert(aut, start, forward):
+            still += 1  # the quotient would return aut itself
+            continue
+        rel = _refine(aut.edges, start) if forward else _reverse(aut, start)
         before = _size(aut)
-        aut = quotient(aut, rel, brothers=forward)
+        aut = quotient(aut, rel, brothers=forward, pruned=known)
         still = still + 1 if _size(aut) == before else 1
     return aut
 

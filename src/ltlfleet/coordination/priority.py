@@ -1,7 +1,11 @@
 """The priority hierarchy that orders the robots of a conflict.
 
-Rule: a robot with a *smaller aged key* ``D - AGING_MPS * waited_s`` has the higher
-priority: D is the remaining cost of the robot's own plan to its next accepting visit
+Rule: a robot standing deeper inside a one-way passage has the higher priority
+(:mod:`ltlfleet.coordination.passage`: the robot with the shorter way out of a
+corridor yields; on the open floor the depth is 0 for all; a robot ``STARVING_S``
+without an accepting visit counts as deepest); at equal depth, a robot
+with a *smaller aged key* ``D - AGING_MPS * waited_s`` has the higher priority: D is
+the remaining cost of the robot's own plan to its next accepting visit
 (:func:`ltlfleet.coordination.progress.remaining_plan_cost_m`, broadcast in
 ``potential_m``) and ``waited_s`` the robot's age: the time since it last reached an
 accepting state, whatever it did meanwhile. Equal keys are broken by robot name
@@ -13,7 +17,7 @@ plan; the others plan around the conflict regions (``O_conf``).
 
 Why nobody waits forever (docs/coordination.md has the long form):
 
-1. At any instant the key ``(aged D, name)`` is a strict total order on the robots
+1. At any instant the key ``(-depth, aged D, name)`` is a strict total order on the robots
    (names are unique), computed by both sides from the same broadcast data, so in a
    conflict exactly one side yields, and "i waits for j waits for i" cannot happen:
    waiting only ever points down the order, which has no cycles.
@@ -47,12 +51,15 @@ is stuck, so it cannot create a lasting cycle; it can cost time (docs/coordinati
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 
 from ltlfleet.coordination.messages import LocalTrajectory
 
 AGING_MPS = 0.5
 """Metres of potential a robot gains per second since its last accepting visit."""
+
+STARVING_S = 20.0
+"""A robot this long without an accepting visit ranks above every passage depth."""
 
 
 def priority_key(potential_m: float, robot: str, waited_s: float = 0.0) -> tuple[float, str]:
@@ -61,24 +68,46 @@ def priority_key(potential_m: float, robot: str, waited_s: float = 0.0) -> tuple
     return (pot - AGING_MPS * max(0.0, waited_s), robot)
 
 
-def key_of(msg: LocalTrajectory) -> tuple[float, str]:
-    return priority_key(msg.potential_m, msg.robot, msg.waited_s)
+def key_of(
+    msg: LocalTrajectory, depth: Mapping[str, int] | None = None
+) -> tuple[float, float, str]:
+    """The full key ``(-passage depth, aged D, name)`` of a message; smaller ranks first.
+
+    A robot whose age ``waited_s`` reached :data:`STARVING_S` gets depth ``inf``: depth
+    must not beat ageing for good (a cycle that never leaves a corridor would starve a
+    robot waiting outside it).
+
+    ``depth`` maps region names to their passage depth
+    (:func:`ltlfleet.coordination.passage.passage_depth`), read at the sender's region
+    (the first of ``msg.regions``); without it, or for a lost task (infinite D), the
+    depth term is 0, so a lost task still ranks below every live one.
+    """
+    aged, name = priority_key(msg.potential_m, msg.robot, msg.waited_s)
+    d = 0 if depth is None or not math.isfinite(aged) or not msg.regions else depth.get(
+        msg.regions[0], 0)
+    starving = math.isfinite(aged) and msg.waited_s >= STARVING_S
+    return (-math.inf if starving else -float(d), aged, name)
 
 
-def outranks(a: LocalTrajectory, b: LocalTrajectory) -> bool:
+def outranks(
+    a: LocalTrajectory, b: LocalTrajectory, depth: Mapping[str, int] | None = None
+) -> bool:
     """Whether ``a`` has higher priority than ``b`` (deference first, then the key).
 
     If exactly one of the two lists the other in ``yields_to``, the listed one wins;
-    otherwise the key order decides. Both robots evaluate this on the same pair of
-    messages, so they agree.
+    otherwise the key order decides (:func:`key_of`: deeper in a passage first, then the
+    aged D, then the name). Both robots evaluate this on the same pair of messages, so
+    they agree.
     """
     a_defers = b.robot in a.yields_to
     b_defers = a.robot in b.yields_to
     if a_defers != b_defers:
         return b_defers
-    return key_of(a) < key_of(b)
+    return key_of(a, depth) < key_of(b, depth)
 
 
-def order(messages: Iterable[LocalTrajectory]) -> tuple[str, ...]:
+def order(
+    messages: Iterable[LocalTrajectory], depth: Mapping[str, int] | None = None
+) -> tuple[str, ...]:
     """Robot names from highest to lowest priority."""
-    return tuple(m.robot for m in sorted(messages, key=key_of))
+    return tuple(m.robot for m in sorted(messages, key=lambda m: key_of(m, depth)))

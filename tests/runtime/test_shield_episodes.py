@@ -84,8 +84,10 @@ def test_robots_closing_head_on_never_touch() -> None:
     assert on.bodies == 0 and on.obstacle == 0
 
 
-def _crossing(angle_deg: float, shield: bool) -> Scenario:
-    """A local-comm robot holds for a walker that crosses open space straight at it."""
+def _crossing(angle_deg: float, shield: bool, strategy: str = "local-comm",
+              speed_mps: float = 0.4) -> Scenario:  # fmt: skip
+    """A robot on its way (or, under local-comm, holding for the walker) while a walker
+    crosses open space straight at it."""
     cx, cy = 3.5, 3.5
     a = math.radians(angle_deg)
     dx, dy = 3 * math.cos(a), 3 * math.sin(a)
@@ -95,8 +97,8 @@ def _crossing(angle_deg: float, shield: bool) -> Scenario:
         "workspace": {"grid": {"rows": 7, "cols": 7, "cell_m": 1.0}},
         "robots": [{"name": "r", "start": {"x_m": cx, "y_m": cy}, "task": "[]<> R25 && []<> R32"}],
         "people": [{"name": "w", "motion": {"kind": "scripted", "waypoints": walk,
-                                           "speed_mps": 0.4}}],
-        "strategy": "local-comm", "duration_s": 16, "dt_s": 0.1, "shield": {"enabled": shield},
+                                           "speed_mps": speed_mps}}],
+        "strategy": strategy, "duration_s": 16, "dt_s": 0.1, "shield": {"enabled": shield},
     })  # fmt: skip
 
 
@@ -107,6 +109,17 @@ def test_a_walker_crossing_open_space_does_not_hit_the_robot(angle_deg: float) -
     on = run_scenario(_crossing(angle_deg, True))
     assert contacts(on).person == 0
     assert any(e.kind == "shield" and e.detail.startswith("evade") for e in on.events)
+
+
+@pytest.mark.parametrize("strategy", ["local-comm", "comm-free"])
+def test_a_faster_walker_crossing_open_space_does_not_hit_either_strategy(strategy: str) -> None:
+    """0.55 m/s at 135 degrees (from behind the robot's left): neither strategy's robot
+    is touched. Unshielded, the local-comm robot is; the comm-free MPC dodges people
+    itself, so there the shield must just not get in its way."""
+    on = run_scenario(_crossing(135.0, True, strategy, 0.55))
+    assert contacts(on).person == 0 and contacts(on).at_fault == 0
+    if strategy == "local-comm":
+        assert contacts(run_scenario(_crossing(135.0, False, strategy, 0.55))).person >= 1
 
 
 def test_the_run_command_turns_the_shield_off(tmp_path: Any) -> None:

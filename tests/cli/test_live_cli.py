@@ -25,6 +25,13 @@ SCENARIO = {
 }
 
 
+def _interruptible() -> None:
+    """Ctrl-C reaches the child even when the suite runs as a background job of a
+    non-interactive shell (``bash .ci/run &``), which starts it with SIGINT ignored:
+    an ignored signal is inherited, and Python then installs no KeyboardInterrupt."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _scenario(tmp_path: Path) -> Path:
     path = tmp_path / "s.yaml"
     path.write_text(yaml.safe_dump(SCENARIO))
@@ -36,7 +43,8 @@ def test_live_serves_keeps_the_page_up_and_stops_on_interrupt(tmp_path: Path) ->
     cmd = [sys.executable, "-m", "ltlfleet.cli.main", "run", str(_scenario(tmp_path)), "--live",
            "--port", "0", "--speed", "0", "--quiet", "--out", str(out)]  # fmt: skip
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env={**os.environ, "PYTHONUNBUFFERED": "1"})  # fmt: skip
+                            env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                            preexec_fn=_interruptible)  # fmt: skip
     try:
         assert proc.stdout is not None
         first = proc.stdout.readline()
@@ -85,7 +93,8 @@ def test_distributed_live_is_watched_and_refuses_control(tmp_path: Path) -> None
            "--distributed", "--live", "--port", "0", "--speed", "2", "--quiet",
            "--out", str(out)]  # fmt: skip
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env={**os.environ, "PYTHONUNBUFFERED": "1"})  # fmt: skip
+                            env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                            preexec_fn=_interruptible)  # fmt: skip
     try:
         assert proc.stdout is not None
         first = proc.stdout.readline()

@@ -42,8 +42,9 @@ Deference (the escape hatch for physical jams). Priority alone cannot untangle a
 in which the top robot's way is physically blocked by lower robots that have nowhere
 to go but through it (three robots in a one-cell dead end). A robot that keeps its plan
 but is held by its safety stop for ``block_timeout_s`` defers, for ``defer_s``, to the
-robots it conflicts with: it lists them in ``yields_to`` and yields to them (Algorithm
-1 moves it out of their way). :func:`outranks` reads the list first, so both sides
+holding robots it is stuck behind (in conflict with it, or beside its route but stopping
+its move): it lists them in ``yields_to`` and yields to them (Algorithm 1 moves it out
+of their way). :func:`outranks` reads the list first, so both sides
 agree on the inverted pair. Deference is temporary and only triggered by a robot that
 is stuck, so it cannot create a lasting cycle; it can cost time (docs/coordination.md).
 """

@@ -45,7 +45,7 @@ import numpy as np
 from ltlfleet.control.nominal import PlanProgress, nominal_command, start_progress
 from ltlfleet.control.tree.sampling import LocalTreeResult, grow_local_tree
 from ltlfleet.control.tree.steering import end_pose
-from ltlfleet.coordination import Conflict, LocalTrajectory, detect_conflicts
+from ltlfleet.coordination import Conflict, LocalTrajectory
 from ltlfleet.coordination.motion import detour_point, upcoming_regions
 from ltlfleet.coordination.progress import remaining_plan_cost_m
 from ltlfleet.dynamics import Command
@@ -53,6 +53,7 @@ from ltlfleet.geometry import Point, Pose
 from ltlfleet.planning import Plan
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation, Outgoing
 from ltlfleet.runtime.strategies import local_comm_exchange as exchange
+from ltlfleet.runtime.strategies import local_comm_jam as jam
 from ltlfleet.runtime.strategies.local_comm_exchange import CHANNEL
 from ltlfleet.runtime.strategies.local_comm_motion import (
     conflict_regions,
@@ -198,22 +199,20 @@ class LocalCommStrategy:
         blocked = mem.blocked_s + ctx.dt_s if cmd != want else 0.0
         mem = replace(mem, blocked_s=blocked)
         if blocked >= ctx.local_comm.block_timeout_s:
-            return self._defer(ctx, obs, mem, me, received, events)
+            return self._defer(ctx, obs, mem, me, received, events, want)
         return self._finish(ctx, obs, mem, cmd, path, "plan", plan, events)
 
     def _defer(
         self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory, me: LocalTrajectory,
-        received: list[LocalTrajectory], events: tuple[Event, ...],
+        received: list[LocalTrajectory], events: tuple[Event, ...], want: Command,
     ) -> Decision[LocalCommMemory]:
-        """Held by the safety stop too long: yield to the conflicting robots that are stuck.
+        """Held by the safety stop too long: yield to the stuck robots in its way (a
+        conflict, or off the route but stopping ``want``: ``local_comm_jam.blockers``).
 
         Only robots broadcasting ``hold`` count: a robot following a local branch is
         already making way, and deferring to it would just make both back off.
         """
-        conflicts = [
-            c for c in detect_conflicts(me, received, ctx.sensing_radius_m)
-            if c.message.mode == "hold"
-        ]
+        conflicts = jam.blockers(ctx, obs, me, received, want)
         if not conflicts:  # they are making way (or it is a person): keep waiting
             return self._finish(ctx, obs, mem, _STOP, [], "plan", None, events)
         mem = replace(mem, blocked_s=0.0)

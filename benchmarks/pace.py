@@ -1,0 +1,82 @@
+"""Pace against nominal: per family, the median ratio of a robot's first-cycle time to
+its first-cycle time under ``nominal+noshield+nopeople`` on the same scenario.
+
+Reads ``ltlfleet eval`` records (``episodes.jsonl``; several files may be given, later
+records of the same episode id replace earlier ones) and prints, per family and
+strategy, the median ratio over robots that complete a first cycle under both, the
+number of such robots, and the share of robots with a cycle where nominal without
+people has one::
+
+    python benchmarks/pace.py s9/episodes.jsonl s9lc/episodes.jsonl
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+BASE = "nominal+noshield+nopeople"
+
+
+def _records(paths: list[Path]) -> dict[str, dict]:  # type: ignore[type-arg]
+    out: dict[str, dict] = {}  # type: ignore[type-arg]
+    for path in paths:
+        for line in path.read_text().splitlines():
+            if line.strip():
+                rec = json.loads(line)
+                out[rec["id"]] = rec
+    return out
+
+
+def table(paths: list[Path]) -> list[tuple[str, str, float, int, int, int]]:
+    """Rows (family, strategy, median ratio, robots with a ratio, cycles, base robots)."""
+    recs = _records(paths)
+    base: dict[tuple[str, str], float | None] = {}
+    for rec in recs.values():
+        if rec["variant"] == BASE:
+            for r in rec["per_robot"]:
+                base[rec["scenario"], r["name"]] = r.get("first_cycle_s")
+    ratios: dict[tuple[str, str], list[float]] = defaultdict(list)
+    counts: dict[tuple[str, str], list[int]] = defaultdict(lambda: [0, 0])
+    for rec in recs.values():
+        if rec["variant"] == BASE or rec.get("error"):
+            continue
+        key = (rec["meta"]["family"], rec["variant"])
+        for r in rec["per_robot"]:
+            b = base.get((rec["scenario"], r["name"]))
+            if b is None:
+                continue
+            counts[key][1] += 1
+            mine = r.get("first_cycle_s")
+            if mine is not None:
+                counts[key][0] += 1
+                ratios[key].append(mine / b)
+    rows = []
+    for key in sorted(counts):
+        rs = ratios[key]
+        med = statistics.median(rs) if rs else float("nan")
+        rows.append((key[0], key[1], med, len(rs), counts[key][0], counts[key][1]))
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("episodes", nargs="+", type=Path, help="episodes.jsonl files")
+    args = ap.parse_args(argv)
+    missing = [p for p in args.episodes if not p.is_file()]
+    if missing:
+        print(f"pace: no such file: {missing[0]} (give ltlfleet eval episodes.jsonl files)",
+              file=sys.stderr)
+        return 2
+    print(f"{'family':<10} {'strategy':<18} {'median ratio':>12} {'n':>4} {'cycles':>9}")
+    for fam, strat, med, n, cyc, tot in table(args.episodes):
+        print(f"{fam:<10} {strat:<18} {med:>12.2f} {n:>4} {cyc:>4}/{tot:<4}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

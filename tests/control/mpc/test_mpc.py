@@ -228,3 +228,35 @@ def test_relaxed_arena_bound_contains_the_robot_but_never_creeps_out() -> None:
         x = _relaxed_low(0.0, 0.05, x)
     assert x >= EDGE_M
     assert _relaxed_low(0.0, 0.05, -0.1) == pytest.approx(-0.1 - RELAX_ROOM_M)  # outside
+
+
+def _free_row(solver: MpcSolver, moving: tuple[MovingDisc, ...], ticks: int) -> list[float]:
+    """Drive east along a row of 1 m cells, X_des = the next cell, as comm-free asks."""
+    arena = Box(0.0, 0.0, 10.0, 3.0)
+    pose, warm, speeds = Pose(0.5, 1.5, 0.0), None, []
+    for k in range(ticks):
+        cell = int(pose.x_m) + 1
+        region = Box(float(cell), 1.0, cell + 1.0, 2.0)
+        discs = tuple(MovingDisc(d.x_m + d.vx_mps * k * DT_S, d.y_m + d.vy_mps * k * DT_S,
+                                 d.radius_m, d.vx_mps, d.vy_mps) for d in moving)
+        problem = MpcProblem(target=region.centre, target_region=region, moving=discs,
+                             static=(), traps=(), workspace=arena, robot_radius_m=ROBOT_R)
+        res = solver.solve(pose, problem, warm)
+        warm = res.warm
+        speeds.append(res.command.v_mps)
+        pose = step_unicycle(pose, res.command, dt_s=DT_S, params=BOUNDS)
+    return speeds
+
+
+def test_reaches_v_max_on_a_straight_free_segment(solver: MpcSolver) -> None:
+    """Pace (issue 11): with nothing in the way the MPC cruises at v_max, every tick."""
+    speeds = _free_row(solver, (), 40)
+    assert min(speeds) >= BOUNDS.v_max_mps - 1e-3
+
+
+def test_a_robot_behind_driving_away_does_not_slow_it(solver: MpcSolver) -> None:
+    """A robot 0.5 m behind, standing or driving the other way, is not in the way."""
+    for vx in (0.0, -0.3):
+        behind = MovingDisc(0.0, 1.5, ROBOT_R, vx, 0.0)
+        speeds = _free_row(solver, (behind,), 30)
+        assert min(speeds) >= BOUNDS.v_max_mps - 1e-3, vx

@@ -121,10 +121,13 @@ def _one(path: Path, duration_s: float, robot: str | None) -> Counter[str]:
                 near[c].append(r["near"])
         fc = "none" if st.first_cycle_s is None else f"{st.first_cycle_s:.1f}"
         changed = sum(r["action"] != "pass" for r in rows) * dt
+        back = sum(-r["v"] for r in rows if r["v"] < 0.0) * dt
+        total["metres reversed"] += back
         alone = sum(r["mpc"] and not math.isfinite(r["near"]) for r in rows) * dt
         print(f"{st.name}: first cycle {fc} s, {dist:.1f} m driven, "
               f"{sum(r['mpc'] for r in rows) * dt:.1f} s MPC ({alone:.1f} s of it with "
-              f"nothing sensed), shield changed the command {changed:.1f} s")
+              f"nothing sensed), shield changed the command {changed:.1f} s, "
+              f"{back:.1f} m reversed")
         total["shield changed"] += changed
         total["mpc, nothing sensed"] += alone
         total["metres driven"] += dist

@@ -230,8 +230,11 @@ def test_relaxed_arena_bound_contains_the_robot_but_never_creeps_out() -> None:
     assert _relaxed_low(0.0, 0.05, -0.1) == pytest.approx(-0.1 - RELAX_ROOM_M)  # outside
 
 
-def _free_row(solver: MpcSolver, moving: tuple[MovingDisc, ...], ticks: int) -> list[float]:
-    """Drive east along a row of 1 m cells, X_des = the next cell, as comm-free asks."""
+def _free_row(solver: MpcSolver, moving: tuple[MovingDisc, ...], ticks: int,
+              robots: frozenset[int] = frozenset(), drift: list[float] | None = None
+              ) -> list[float]:
+    """Drive east along a row of 1 m cells, X_des = the next cell, as comm-free asks;
+    the speeds, and in ``drift`` how far off the row's centre line the robot gets."""
     arena = Box(0.0, 0.0, 10.0, 3.0)
     pose, warm, speeds = Pose(0.5, 1.5, 0.0), None, []
     for k in range(ticks):
@@ -240,11 +243,14 @@ def _free_row(solver: MpcSolver, moving: tuple[MovingDisc, ...], ticks: int) -> 
         discs = tuple(MovingDisc(d.x_m + d.vx_mps * k * DT_S, d.y_m + d.vy_mps * k * DT_S,
                                  d.radius_m, d.vx_mps, d.vy_mps) for d in moving)
         problem = MpcProblem(target=region.centre, target_region=region, moving=discs,
-                             static=(), traps=(), workspace=arena, robot_radius_m=ROBOT_R)
+                             static=(), traps=(), workspace=arena, robot_radius_m=ROBOT_R,
+                             robots=robots)
         res = solver.solve(pose, problem, warm)
         warm = res.warm
         speeds.append(res.command.v_mps)
         pose = step_unicycle(pose, res.command, dt_s=DT_S, params=BOUNDS)
+        if drift is not None:
+            drift.append(abs(pose.y_m - 1.5))
     return speeds
 
 
@@ -260,3 +266,23 @@ def test_a_robot_behind_driving_away_does_not_slow_it(solver: MpcSolver) -> None
         behind = MovingDisc(0.0, 1.5, ROBOT_R, vx, 0.0)
         speeds = _free_row(solver, (behind,), 30)
         assert min(speeds) >= BOUNDS.v_max_mps - 1e-3, vx
+
+
+def test_a_robot_beside_the_row_does_not_bend_the_path_a_person_there_does(
+    solver: MpcSolver,
+) -> None:
+    """Pace (issue 11): a robot standing 0.85 m beside the row (0.5 m between the
+    footprints plus clearance) is not in the way: with ``robot_influence_m`` (0.45 m) its
+    penalty is cut off and the MPC drives the row straight at v_max. A person at the
+    same spot keeps ``influence_m`` (0.75 m) and the MPC still gives it room. With the
+    people's cut-off for robots too (the old behaviour), robots in neighbouring cells
+    pushed each other off their lines all the time (seed-9 grids: 26% more distance
+    driven than nominal to the first cycle)."""
+    side = MovingDisc(2.5, 1.5 + 0.85, ROBOT_R, 0.0, 0.0)
+    robot_drift: list[float] = []
+    speeds = _free_row(solver, (side,), 40, robots=frozenset({0}), drift=robot_drift)
+    assert max(robot_drift) < 0.01 and min(speeds) >= BOUNDS.v_max_mps - 1e-3
+    person = MovingDisc(2.5, 1.5 + 0.85, PERSON_R, 0.0, 0.0)
+    person_drift: list[float] = []
+    _free_row(solver, (person,), 40, drift=person_drift)
+    assert max(person_drift) > 0.03

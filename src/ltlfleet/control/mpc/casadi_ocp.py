@@ -90,17 +90,23 @@ def _planes(p: Scalar, off: int, k: int) -> list[HalfPlane]:
     return [(p[off + 3 * j], p[off + 3 * j + 1], p[off + 3 * j + 2]) for j in range(k)]
 
 
-def _inverse(s: Scalar, prm: MpcParams) -> Scalar:
+def _inverse(s: Scalar, prm: MpcParams, cut: Scalar | None = None) -> Scalar:
     """``1 / dist`` of eq. (3) on the smooth positive distance of signed distance ``s``.
 
     With ``influence_m > 0`` the penalty is shifted down by ``1 / influence_m`` and cut at
     zero (smoothly), so shapes further than ``influence_m`` do not bias the tracking; the
-    gradient nearer than that is the paper's ``-w / dist^2``.
+    gradient nearer than that is the paper's ``-w / dist^2``. A moving disc brings its
+    own shift ``cut`` (a parameter: ``1 / influence_m`` for people,
+    ``1 / robot_influence_m`` for robots).
     """
     inv = 1.0 / soft_positive(s, prm.dist_floor_m, _OPS)
-    if prm.influence_m <= 0.0:
+    if cut is None:
+        if prm.influence_m <= 0.0:
+            return inv
+        cut = 1.0 / prm.influence_m
+    elif prm.influence_m <= 0.0 and prm.robot_influence_m <= 0.0:
         return inv
-    return soft_positive(inv - 1.0 / prm.influence_m, INFLUENCE_SMOOTHING_PER_M, _OPS)
+    return soft_positive(inv - cut, INFLUENCE_SMOOTHING_PER_M, _OPS)
 
 
 def _penalties(
@@ -116,7 +122,7 @@ def _penalties(
         cx = p[o] + p[o + 2] * t_s
         cy = p[o + 1] + p[o + 3] * t_s
         s = disc_signed_distance(px, py, cx, cy, p[o + 4], 0.1 * prm.dist_floor_m, _OPS)
-        cost = cost + prm.w_obstacle * p[o + 5] * _inverse(s, prm)
+        cost = cost + prm.w_obstacle * p[o + 5] * _inverse(s, prm, p[o + 6])
         clearance.append((px - cx) ** 2 + (py - cy) ** 2 - p[o + 4] ** 2)
     for i in range(lay.max_static):
         o = lay.off_static + lay.shape_fields * i

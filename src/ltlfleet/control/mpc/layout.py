@@ -25,7 +25,7 @@ _DUMMY_PLANE: HalfPlaneRow = (0.0, 0.0, -FAR_M)
 
 RELAX_ROOM_M = 0.02
 EDGE_M = 0.005  # a relaxed arena bound never lets the centre closer than this to the edge
-DISC_FIELDS = 6  # cx, cy, vx, vy, radius, active
+DISC_FIELDS = 7  # cx, cy, vx, vy, radius, active, 1/influence (0: no cut-off)
 WORKSPACE_FIELDS = 5  # xmin, ymin, xmax, ymax, active
 
 
@@ -94,8 +94,14 @@ def pack_parameters(
     trap_margin_m: float,
     terminal_margin_m: float,
     workspace_margin_m: float = 0.05,
+    influence_m: float = 0.0,
+    robot_influence_m: float = 0.0,
 ) -> NDArray[np.float64]:
-    """The parameter vector for one solve; raises SolverError if a slot count is exceeded."""
+    """The parameter vector for one solve; raises SolverError if a slot count is exceeded.
+
+    ``influence_m`` (people) and ``robot_influence_m`` (discs listed in
+    ``problem.robots``) set where each disc's 1/dist penalty is cut off (0: never).
+    """
     k = layout.max_planes
     p: list[float] = [state.x_m, state.y_m, state.theta_rad]
     p += [problem.target.x_m, problem.target.y_m]
@@ -120,17 +126,23 @@ def pack_parameters(
         raise SolverError(
             f"{len(problem.moving)} moving obstacles; the MPC has {layout.max_obstacles} slots"
         )
-    for d in problem.moving:
+    for j, d in enumerate(problem.moving):
         radius = d.radius_m + problem.robot_radius_m + clearance_m
-        p += [d.x_m, d.y_m, d.vx_mps, d.vy_mps, radius, 1.0]
+        reach = robot_influence_m if j in problem.robots else influence_m
+        p += [d.x_m, d.y_m, d.vx_mps, d.vy_mps, radius, 1.0, _cut(reach)]
     for i in range(layout.max_obstacles - len(problem.moving)):
-        p += [FAR_M + 10.0 * i, FAR_M, 0.0, 0.0, 0.0, 0.0]
+        p += [FAR_M + 10.0 * i, FAR_M, 0.0, 0.0, 0.0, 0.0, 0.0]
     p += _shapes_block(problem.static, layout.max_static, k,
                        problem.robot_radius_m + clearance_m, "static obstacle")
     p += _shapes_block(problem.traps, layout.max_traps, k, trap_margin_m, "trap region")
     out = np.asarray(p, dtype=np.float64)
     assert out.shape == (layout.n_params,)
     return out
+
+
+def _cut(influence_m: float) -> float:
+    """The penalty offset ``1 / influence`` of a disc (0 without a cut-off)."""
+    return 1.0 / influence_m if influence_m > 0.0 else 0.0
 
 
 def _shapes_block(

@@ -35,6 +35,8 @@ class MpcProblem:
     ``traps`` the regions of the robot's current trap set (G_i). ``workspace`` keeps the
     predicted positions inside the arena (soft). ``robot_radius_m`` inflates the
     obstacles (discs and shapes), so distances are measured from the robot's centre.
+    ``robots`` says which discs are robots: their 1/dist penalty vanishes at
+    ``robot_influence_m`` instead of ``influence_m`` (docs/mpc.md, cost).
     """
 
     target: Point
@@ -44,6 +46,7 @@ class MpcProblem:
     traps: tuple[Shape, ...] = ()
     workspace: Box | None = None
     robot_radius_m: float = 0.0
+    robots: frozenset[int] = frozenset()  # indices into ``moving`` of the sensed robots
 
 
 @dataclass(frozen=True, slots=True)

@@ -93,6 +93,7 @@ def mpc_problem_for(
         traps=near_traps,
         workspace=ctx.workspace.bounds,
         robot_radius_m=ctx.footprint_radius_m,
+        robots=frozenset(j for j, d in enumerate(sensed[:max_sensed]) if d.kind == "robot"),
     )
 
 

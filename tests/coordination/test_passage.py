@@ -7,6 +7,7 @@ total order (the no-deadlock argument's step 1).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -100,3 +101,15 @@ def test_priority_with_depth_is_a_strict_total_order(items: list[tuple[float, in
                 for z in msgs:
                     if outranks(x, y, depth) and outranks(y, z, depth):
                         assert outranks(x, z, depth)
+
+
+def test_region_facts_are_kept_per_transition_system() -> None:
+    """Cuts and depth are computed once per transition system, and a changed map (a new
+    transition system, as a run builds when a region is blocked) gets its own."""
+    open_ts = transition_system(grid_workspace(3, 7, 1.0), connectivity=4)
+    assert cut_regions(open_ts) is cut_regions(open_ts) == frozenset()
+    assert passage_depth(open_ts) is passage_depth(open_ts)
+    walled = _corridor_ts(4)
+    assert passage_depth(walled)["R11"] == 3 and set(passage_depth(open_ts).values()) == {0}
+    assert dataclasses.replace(open_ts, blocked=walled.blocked).blocked == walled.blocked
+    assert cut_regions(dataclasses.replace(open_ts, blocked=walled.blocked)) == cut_regions(walled)

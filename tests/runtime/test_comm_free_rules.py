@@ -7,6 +7,7 @@ import math
 from functools import cache
 
 from ltlfleet.control.nominal import start_progress
+from ltlfleet.coordination.standoff import cut_regions
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Point, Pose
 from ltlfleet.io.scenario import parse_scenario_text
@@ -65,8 +66,7 @@ def _disc(prep: Prepared, j: int) -> SensedDisc:
 def _judge(prep: Prepared, i: int, times: list[float]) -> list[Verdict]:
     """``resolve`` for robot i at each time, stalled since STALL_S before the first."""
     ctx: AgentContext = prep.contexts[i]
-    strategy = prep.strategies[i]
-    cuts = strategy.cuts  # type: ignore[attr-defined]
+    cuts = cut_regions(ctx.ts)
     s = Standoff(target=0, best_m=1.0, since_s=times[0] - STALL_S)
     out = []
     for t in times:

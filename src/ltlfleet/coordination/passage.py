@@ -18,6 +18,8 @@ strict total order, which the no-deadlock argument needs (docs/coordination.md).
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Mapping
+from types import MappingProxyType
 
 from ltlfleet.coordination.standoff import cut_regions
 from ltlfleet.world import TransitionSystem
@@ -25,13 +27,17 @@ from ltlfleet.world import TransitionSystem
 __all__ = ["passage_depth"]
 
 
-def passage_depth(ts: TransitionSystem) -> dict[str, int]:
+def passage_depth(ts: TransitionSystem) -> Mapping[str, int]:
     """Region name -> moves to the nearest free non-cut region (free regions only).
 
     A free region from which no non-cut region can be reached (a graph that is one
     chain of cut vertices cannot occur: the ends of a chain are not cut vertices) gets
-    0 as well.
+    0 as well. Computed once per transition system (:meth:`TransitionSystem.derived`).
     """
+    return ts.derived(_depths)
+
+
+def _depths(ts: TransitionSystem) -> Mapping[str, int]:
     cuts = cut_regions(ts)
     n = ts.num_regions
     free = [ts.is_free(i) for i in range(n)]
@@ -48,4 +54,4 @@ def passage_depth(ts: TransitionSystem) -> dict[str, int]:
             if free[w] and depth[w] < 0:
                 depth[w] = depth[v] + 1
                 queue.append(w)
-    return {ts.names[i]: max(0, depth[i]) for i in range(n) if free[i]}
+    return MappingProxyType({ts.names[i]: max(0, depth[i]) for i in range(n) if free[i]})

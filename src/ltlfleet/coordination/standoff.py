@@ -61,8 +61,13 @@ TURN_SPAN_MOVES = 2
 def cut_regions(ts: TransitionSystem) -> frozenset[int]:
     """The free regions whose removal disconnects the free-region graph (cut vertices).
 
-    Tarjan's low-link algorithm, iterative; moves are taken as undirected.
+    Computed once per transition system (:meth:`TransitionSystem.derived`).
     """
+    return ts.derived(_cut_vertices)
+
+
+def _cut_vertices(ts: TransitionSystem) -> frozenset[int]:
+    """Tarjan's low-link algorithm, iterative; moves are taken as undirected."""
     n = ts.num_regions
     free = [ts.is_free(i) for i in range(n)]
     nbrs = [[int(j) for j in ts.neighbours(i) if free[int(j)] and int(j) != i]

@@ -28,9 +28,9 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, Literal, TypeVar, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -42,6 +42,8 @@ from ltlfleet.world.regions import Workspace
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
+
+T = TypeVar("T")
 
 _TOUCH_M = 1e-9  # a segment this close to a region touches it (shared corners and edges)
 _VIA_DEPTH_M = 0.5  # how far before the shared edge a polygon move's route turns to cross it
@@ -66,6 +68,7 @@ class TransitionSystem:
     vias: dict[tuple[int, int], tuple[tuple[float, float], ...]] = field(default_factory=dict)
     _index: dict[str, int] = field(default_factory=dict, repr=False)
     _carriers: dict[str, IntArray] = field(default_factory=dict, repr=False)
+    _derived: dict[Callable[..., Any], Any] = field(default_factory=dict, repr=False, init=False)
 
     def __post_init__(self) -> None:
         n = len(self.names)
@@ -119,6 +122,18 @@ class TransitionSystem:
             idx = [i for i, lab in enumerate(self.labels) if atom in lab]
             hit = self._carriers[atom] = _readonly(np.array(idx, dtype=np.int64))
         return hit
+
+    def derived(self, compute: Callable[[TransitionSystem], T]) -> T:
+        """``compute(self)``, computed once per transition system and then kept.
+
+        For facts another layer derives from the (immutable) graph, such as its cut
+        vertices: a run that changes its map installs a new transition system, so a
+        fact kept here can never go stale. ``compute`` must be a pure function of the
+        transition system and return an immutable value.
+        """
+        if compute not in self._derived:
+            self._derived[compute] = compute(self)
+        return cast(T, self._derived[compute])
 
     def label_masks(self, atoms: Sequence[str]) -> IntArray:
         """Per region, the bit mask of its label over ``atoms`` (bit k = atoms[k])."""

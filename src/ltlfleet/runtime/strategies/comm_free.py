@@ -113,7 +113,6 @@ class CommFreeStrategy:
 
     solvers: tuple[MpcSolver, ...]  # by increasing number of disc slots
     nominal: NominalStrategy
-    cuts: frozenset[int] = frozenset()  # cut regions of the free graph (standoff refuges)
     channels: tuple[str, ...] = ()
 
     def initial_memory(self) -> CommFreeMemory:
@@ -172,7 +171,7 @@ class CommFreeStrategy:
                 safe = self._guard(ctx, obs, base.command)  # via the region's centre
             return Decision(safe, mem, base.plan, base.events)
         held = tuple(d for d, seen in tracked if seen < obs.time_s)
-        verdict = resolve(ctx, obs, standoff, self.cuts, held)
+        verdict = resolve(ctx, obs, standoff, cut_regions(ctx.ts), held)
         plan, events = base.plan, [*base.events, *verdict.events]
         if verdict.plan is not None and obs.region is not None:
             plan = verdict.plan
@@ -339,4 +338,4 @@ def make(ctx: AgentContext) -> CommFreeStrategy:
         build_mpc(mpc, ctx.bounds, max_obstacles=k, max_static=n_static, max_traps=n_traps)
         for k in DISC_TIERS
     )
-    return CommFreeStrategy(solvers, NominalStrategy(), cut_regions(ctx.ts))
+    return CommFreeStrategy(solvers, NominalStrategy())

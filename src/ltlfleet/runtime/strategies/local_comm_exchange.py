@@ -20,7 +20,6 @@ Steps 1--3 of section III-A of the paper, for :mod:`ltlfleet.runtime.strategies.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import replace
 from typing import Literal
 
@@ -32,12 +31,10 @@ from ltlfleet.errors import FormatError
 from ltlfleet.geometry import Point
 from ltlfleet.runtime.strategies import AgentContext, Observation
 from ltlfleet.transport import codec
-from ltlfleet.world import TransitionSystem
 
 __all__ = [
     "CHANNEL",
     "PERSON_HORIZON_S",
-    "depth_of",
     "local_trajectory",
     "outranking",
     "people_in_the_way",
@@ -48,23 +45,6 @@ CHANNEL = "local_traj"
 codec.register(LocalTrajectory)
 
 PERSON_HORIZON_S = 4.0  # a sensed person's path is predicted this far (at most)
-
-
-_DEPTHS: dict[int, tuple[TransitionSystem, Mapping[str, int]]] = {}
-
-
-def depth_of(ts: TransitionSystem) -> Mapping[str, int]:
-    """The passage depth of every region of ``ts`` (coordination.passage), computed once
-    per transition system (a memo keyed by identity: a run's map changes only by a new
-    transition system)."""
-    hit = _DEPTHS.get(id(ts))
-    if hit is not None and hit[0] is ts:
-        return hit[1]
-    if len(_DEPTHS) > 32:
-        _DEPTHS.clear()
-    depth = passage_depth(ts)
-    _DEPTHS[id(ts)] = (ts, depth)
-    return depth
 
 
 def local_trajectory(
@@ -110,7 +90,7 @@ def outranking(
         me, potential_m=last_sent.potential_m, yields_to=last_sent.yields_to,
         waited_s=last_sent.waited_s, regions=last_sent.regions,
     )
-    depth = depth_of(ctx.ts)
+    depth = passage_depth(ctx.ts)
     return [
         c for c in detect_conflicts(me, heard, ctx.sensing_radius_m)
         if outranks(c.message, judge, depth)

@@ -22,3 +22,6 @@ def test_strategy_override_to_a_baseline_turns_an_unset_shield_off() -> None:
     data = {"workspace": {"grid": {"rows": 2, "cols": 2, "cell_m": 1.0}}, "shield": True,
             "robots": [robot]}  # fmt: skip
     assert with_shield(scenario_from_dict(data), None, "orca").shield.enabled  # the file says on
+    tuned = {**data, "shield": {"evade_horizon_s": 1.0}}  # tuned, not switched on
+    assert not with_shield(scenario_from_dict(tuned), None, "orca").shield.enabled
+    assert not scenario_from_dict({**tuned, "strategy": "orca"}).shield.enabled  # same rule

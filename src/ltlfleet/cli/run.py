@@ -116,10 +116,11 @@ def execute(
 
 def with_shield(scenario: Scenario, choice: str | None, strategy: str | None = None) -> Scenario:
     """The scenario with ``shield.enabled`` set from ``--shield on|off`` (None: unchanged,
-    except that ``--strategy`` naming a baseline turns it off when the file sets no shield,
-    as ``strategy:`` naming one in the file would: docs/baselines.md)."""
+    except that ``--strategy`` naming a baseline turns it off unless the file sets
+    ``shield.enabled``, the rule a baseline named by ``strategy:`` in the file follows:
+    docs/baselines.md)."""
     if choice is None:
-        if strategy not in BASELINES or "shield" in scenario.model_fields_set:
+        if strategy not in BASELINES or "enabled" in scenario.shield.model_fields_set:
             return scenario
         choice = "off"
     shield = scenario.shield.model_copy(update={"enabled": choice == "on"})

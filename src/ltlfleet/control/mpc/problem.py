@@ -35,8 +35,9 @@ class MpcProblem:
     ``traps`` the regions of the robot's current trap set (G_i). ``workspace`` keeps the
     predicted positions inside the arena (soft). ``robot_radius_m`` inflates the
     obstacles (discs and shapes), so distances are measured from the robot's centre.
-    ``robots`` says which discs are robots: their 1/dist penalty vanishes at
-    ``robot_influence_m`` instead of ``influence_m`` (docs/mpc.md, cost).
+    ``robots`` lists the discs whose 1/dist penalty vanishes at ``robot_influence_m``
+    instead of ``influence_m`` (comm-free: the sensed robots not in the way to the
+    target; docs/mpc.md, cost).
     """
 
     target: Point

@@ -93,7 +93,9 @@ def mpc_problem_for(
         traps=near_traps,
         workspace=ctx.workspace.bounds,
         robot_radius_m=ctx.footprint_radius_m,
-        robots=frozenset(j for j, d in enumerate(sensed[:max_sensed]) if d.kind == "robot"),
+        robots=frozenset(j for j, d in enumerate(sensed[:max_sensed]) if d.kind == "robot"
+                         and in_the_way(obs.pose, ctx.centres[target], (d.disc,),
+                                        passing_rule(ctx)) is None),  # beside: less berth
     )
 
 

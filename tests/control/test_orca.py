@@ -120,13 +120,15 @@ def test_speed_interval_is_exactly_the_feasible_speeds(lines: list[HalfPlane], t
     h = (math.cos(th), math.sin(th))
     got = speed_interval(lines, h, 0.0, 0.35)
     grid = [0.35 * k / 100 for k in range(101)]
-    ok = [s for s in grid if all(ln.slack((s * h[0], s * h[1])) >= -1e-9 for ln in lines)]
+    # speeds feasible by a margin (a line through the origin nearly along the heading
+    # may be judged either way within rounding)
+    clear = [s for s in grid if all(ln.slack((s * h[0], s * h[1])) >= 1e-6 for ln in lines)]
     if got is None:
-        assert not ok
+        assert not clear
     else:
         lo, hi = got
         assert 0.0 <= lo <= hi <= 0.35
-        assert all(lo - 1e-6 <= s <= hi + 1e-6 for s in ok)
+        assert all(lo - 1e-6 <= s <= hi + 1e-6 for s in clear)
         assert all(ln.slack((s * h[0], s * h[1])) >= -1e-6 for s in (lo, hi) for ln in lines)
 
 

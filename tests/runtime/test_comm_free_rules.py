@@ -92,9 +92,10 @@ def test_the_robot_that_keeps_its_way_gives_way_after_keep_limit_judgements() ->
     verdicts = _judge(prep, keeper, times)
     assert [_gave_way(v) for v in verdicts] == [False] * (KEEP_LIMIT - 1) + [True]
     assert f"kept its way {KEEP_LIMIT} times" in verdicts[-1].events[0].detail
-    # a pause longer than 2 STALL_S between judgements starts the count again
-    late = _judge(prep, keeper, [times[0], times[0] + 3 * STALL_S, times[0] + 4 * STALL_S])
-    assert not any(_gave_way(v) for v in late[:2])
+    # the count belongs to the meeting: pauses between judgements do not restart it
+    # (counted in a row within 2 STALL_S, a robot judging every 7 s never gave way)
+    late = _judge(prep, keeper, [times[0], times[0] + 3 * STALL_S, times[0] + 6 * STALL_S])
+    assert [_gave_way(v) for v in late] == [False] * (KEEP_LIMIT - 1) + [True]
 
 
 def test_where_there_is_room_to_pass_the_first_judgement_leaves_it_to_the_passing_rule() -> None:
@@ -102,7 +103,8 @@ def test_where_there_is_room_to_pass_the_first_judgement_leaves_it_to_the_passin
     for i in (0, 1):
         first, second = _judge(prep, i, [STALL_S, 2 * STALL_S])
         assert not _gave_way(first)
-        assert second.standoff.kept == 1 or _gave_way(second)  # judged by the rule now
+        m = second.standoff.meeting(prep.scenario.robots[1 - i].name)
+        assert (m is not None and m.kept == 1) or _gave_way(second)  # judged by the rule now
     corridor = _prepared(CORRIDOR)
     assert any(_gave_way(_judge(corridor, i, [STALL_S])[0]) for i in (0, 1))
 

@@ -75,6 +75,7 @@ from ltlfleet.runtime.strategies.comm_free_problem import (
 )
 from ltlfleet.runtime.strategies.comm_free_standoff import (
     Standoff,
+    meet,
     resolve,
     retreat_target,
     update_stall,
@@ -134,6 +135,7 @@ class CommFreeStrategy:
                               passing=_still_passing(obs, memory),
                               pass_hold_s=ctx.mpc.pass_hold_s,
                               sensing_radius_m=ctx.sensing_radius_m)
+        memory = replace(memory, standoff=meet(memory.standoff, ctx, obs, self.cuts))
         if memory.standoff.retreating and not task_lost(ctx, obs) and obs.region is not None:
             plan_target = obs.progress.target
             standoff, refuge = retreat_target(
@@ -153,7 +155,7 @@ class CommFreeStrategy:
                 return Decision(self._guard(ctx, obs, cmd), mem)
             memory = mem
         elif memory.standoff.retreating:
-            memory = replace(memory, standoff=Standoff(since_s=obs.time_s))
+            memory = replace(memory, standoff=memory.standoff.cleared(obs.time_s))
         base = self.nominal.decide(ctx, obs, memory.nominal)
         progress = obs.progress
         if base.plan is not None and obs.region is not None:

@@ -15,12 +15,23 @@ the same verdict from the map, the two positions and the two names, no messages)
   of its Büchi set), waits there until the other robot is out of sight, out of its way,
   or :data:`WAIT_S` have passed, and then replans from where it stands.
 
-Where the two robots have room to pass side by side
-(:func:`~ltlfleet.coordination.standoff.room_to_pass`), the first judgement against a
-robot gives no verdict (the MPC's passing rule may still get them past); a second one
-within ``2 * STALL_S`` does. A robot that has kept its way in :data:`KEEP_LIMIT`
-judgements in a row against a robot that did not make way gives way itself: the map
-rule does not know the other robot's task, which may bar it from every refuge.
+Who gives way is settled once per **meeting** (:class:`Meeting`, :func:`meet`): a meeting
+with another robot starts on the first tick the two sense each other (the distance is
+symmetric, so with equal sensing radii both robots start it on the same tick, from the
+same two positions) and ends when neither has sensed the other for :data:`MEET_GAP_S`.
+The verdict is computed from the positions and the shared clock's turn of that first
+tick, so both robots reach it whenever each of them is stalled, and it holds for the
+whole meeting: judged afresh at every stall (on the positions of the moment, a robot
+backing off changes them; the clock's turn may tick over; sensing may drop out), the
+verdict flipped within one meeting and both robots gave way (eval corridor-0003 of
+seed 9: robot2 stalled 77 s). Where the two robots have room to pass side by side
+(:func:`~ltlfleet.coordination.standoff.room_to_pass`), the first judgement of a meeting
+gives no verdict (the MPC's passing rule may still get them past); the next one does.
+A robot that has kept its way in :data:`KEEP_LIMIT` judgements of one meeting against
+a robot that did not make way (it came no farther away) gives way itself, for the rest
+of the meeting: the map rule does not know the other robot's task, which may bar it
+from every refuge. (Counted in a row with a 6 s window instead, a robot judging every
+7 s never got past the first chance nor the count: seed-9 corridor-0000, rooms-0005.)
 
 Events: ``conflict`` when it gives way (with whom, and how), ``hold`` when it should
 but has no refuge.
@@ -46,8 +57,8 @@ from ltlfleet.geometry import Point
 from ltlfleet.planning import Plan, optimal_plan
 from ltlfleet.runtime.strategies import AgentContext, Event, Observation, SensedDisc
 
-__all__ = ["PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Standoff", "Verdict", "resolve",
-           "retreat_target", "update_stall"]
+__all__ = ["MEET_GAP_S", "PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Meeting", "Standoff",
+           "Verdict", "meet", "resolve", "retreat_target", "update_stall"]
 
 STALL_S = 3.0
 """Seconds without progress towards the target that make a robot stalled."""
@@ -60,8 +71,34 @@ AWAY_MPS = 0.05
 WAIT_S = 20.0
 """The longest wait in a refuge before replanning anyway."""
 KEEP_LIMIT = 3
-"""Judgements in a row that a robot keeps its way against one that does not make way,
-after which it gives way itself (the other has no way out)."""
+"""Judgements of one meeting in which a robot keeps its way against one that does not
+make way, after which it gives way itself (the other has no way out)."""
+MEET_GAP_S = 10.0
+"""A meeting ends when the two robots have not sensed each other for this long."""
+BACKED_M = 0.1
+"""A robot this much farther away than at the last judgement has made way meanwhile."""
+STILL_MPS = 0.05
+"""A sensed robot slower than this stands still."""
+BLOCK_S = 6.0
+"""A robot that has stood still this long within :data:`RANGE_M` of this one, while this
+one stayed within :data:`HOVER_M` of one spot, is blocked by it (:func:`resolve`)."""
+HOVER_M = 0.5
+"""How far a robot may move about and still count as staying at one spot."""
+
+
+@dataclass(frozen=True, slots=True)
+class Meeting:
+    """One meeting with robot ``other`` and its verdict, held until the meeting ends."""
+
+    other: str
+    start_s: float
+    seen_s: float  # the last tick the other robot was sensed
+    gives: bool  # whether this robot gives way in this meeting
+    kept: int = 0  # judgements of the meeting in which it kept its way
+    chance: bool = False  # the passing rule had its chance (room to pass)
+    dist_m: float = math.inf  # distance to the other robot at the last judgement
+    still_s: float = math.inf  # since when the other has stood still near this robot,
+    anchor: Point | None = None  # and where this robot stood then
 
 
 @dataclass(frozen=True, slots=True)
@@ -76,13 +113,25 @@ class Standoff:
     other: str = ""
     wait_until_s: float = -math.inf
     step_s: float = -math.inf  # when the last region of the retreat route was entered
-    judged: str = ""  # the robot of the last judgement, when, and how often this robot
-    judged_s: float = -math.inf  # kept its way against it in a row (0: it gave way, or
-    kept: int = 0  # there was room to pass)
+    meetings: tuple[Meeting, ...] = ()  # the meetings under way, one per other robot
 
     @property
     def retreating(self) -> bool:
         return self.refuge is not None
+
+    def meeting(self, other: str) -> Meeting | None:
+        """The meeting under way with robot ``other``, if any."""
+        return next((m for m in self.meetings if m.other == other), None)
+
+    def with_meeting(self, m: Meeting) -> Standoff:
+        """This memory with meeting ``m`` replacing the one with the same robot."""
+        rest = tuple(k for k in self.meetings if k.other != m.other)
+        return replace(self, meetings=(*rest, m))
+
+    def cleared(self, now_s: float) -> Standoff:
+        """The memory after a retreat (or none): the stall clock restarts, the meetings
+        and their verdicts stay."""
+        return Standoff(since_s=now_s, meetings=self.meetings)
 
 
 @dataclass(frozen=True, slots=True)
@@ -100,6 +149,56 @@ def update_stall(s: Standoff, target: int, here: Point, goal: Point, now_s: floa
     if s.target != target or dist < s.best_m - PROGRESS_M:
         return replace(s, target=target, best_m=dist, since_s=now_s)
     return s
+
+
+def _new_meeting(ctx: AgentContext, obs: Observation, other: SensedDisc,
+                 cuts: frozenset[int]) -> Meeting | None:
+    """A meeting starting now, its verdict from the two positions and the clock's turn."""
+    o = ctx.workspace.region_index_at(other.position)
+    if obs.region is None or o is None:
+        return None
+    me = (ctx.name, obs.region, obs.pose.point)
+    turn = int(obs.time_s // TURN_S)  # the shared clock: who gives way alternates
+    gives = gives_way(ctx.ts, cuts, ctx.centres, me, (other.name, o, other.position), turn)
+    return Meeting(other.name, obs.time_s, obs.time_s, gives)
+
+
+def meet(s: Standoff, ctx: AgentContext, obs: Observation, cuts: frozenset[int]) -> Standoff:
+    """The meetings after this tick: a sensed robot refreshes its meeting or starts one,
+    and a meeting whose robot has not been sensed for :data:`MEET_GAP_S` ends."""
+    now = obs.time_s
+    sensed = {d.name: d for d in obs.robots}
+    ms = [_seen(m, sensed[m.other], obs) if m.other in sensed else m for m in s.meetings]
+    ms = [m for m in ms if now - m.seen_s <= MEET_GAP_S]
+    known = {m.other for m in ms}
+    for d in obs.robots:
+        if d.name not in known and (m := _new_meeting(ctx, obs, d, cuts)) is not None:
+            ms.append(m)
+    new = tuple(ms)
+    return s if new == s.meetings else replace(s, meetings=new)
+
+
+def _seen(m: Meeting, d: SensedDisc, obs: Observation) -> Meeting:
+    """Meeting ``m`` with its robot sensed as ``d`` now: the clock of how long it has
+    stood still beside this robot, which stays at one spot, runs on or restarts."""
+    here, now = obs.pose.point, obs.time_s
+    still = (math.hypot(d.vx_mps, d.vy_mps) < STILL_MPS
+             and d.position.distance_to(here) <= RANGE_M)
+    if not still:
+        return replace(m, seen_s=now, still_s=math.inf, anchor=None)
+    if m.anchor is None or m.anchor.distance_to(here) > HOVER_M:
+        return replace(m, seen_s=now, still_s=now, anchor=here)
+    return replace(m, seen_s=now)
+
+
+def _blocked_by(s: Standoff, obs: Observation) -> SensedDisc | None:
+    """A sensed robot that has stood still beside this one for :data:`BLOCK_S` while
+    this one stayed at one spot, in a meeting in which this robot gives way."""
+    for d in obs.robots:
+        m = s.meeting(d.name)
+        if m is not None and m.gives and obs.time_s - m.still_s >= BLOCK_S:
+            return d
+    return None
 
 
 def _nearest_robot(obs: Observation, held: tuple[SensedDisc, ...] = ()) -> SensedDisc | None:
@@ -124,9 +223,10 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     was last seen: it is not taken to be making way (a robot backing out of the disc
     is lost with its velocity pointing away).
     """
-    if obs.time_s - s.since_s < STALL_S or obs.region is None or not obs.buchi:
+    if obs.region is None or not obs.buchi:
         return Verdict(s)
-    other = _nearest_robot(obs, held)
+    stalled = obs.time_s - s.since_s >= STALL_S
+    other = _nearest_robot(obs, held) if stalled else _blocked_by(s, obs)
     if other is None:
         return Verdict(s)
     ws = ctx.workspace
@@ -136,18 +236,24 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     fresh = replace(s, since_s=obs.time_s, best_m=math.inf)  # judge again after STALL_S
     if other in obs.robots and _making_way(obs.pose.point, other):  # it gives way already
         return Verdict(fresh)
-    again = s.judged == other.name and obs.time_s - s.judged_s <= 2.0 * STALL_S
-    fresh = replace(fresh, judged=other.name, judged_s=obs.time_s, kept=0)
-    if not again and _room_to_pass(ctx, obs.pose.point, other):
-        return Verdict(fresh)  # first meeting where there is room: the passing rule
-    me = (ctx.name, obs.region, obs.pose.point)
-    turn = int(obs.time_s // TURN_S)  # the shared clock: who gives way alternates
-    keeps = not gives_way(ctx.ts, cuts, ctx.centres, me, (other.name, o, other.position), turn)
-    kept = s.kept + 1 if again else 1
-    if keeps and kept < KEEP_LIMIT:
-        return Verdict(replace(fresh, kept=kept))
+    m = s.meeting(other.name) or _new_meeting(ctx, obs, other, cuts)
+    if m is None:
+        return Verdict(fresh)
+    dist = obs.pose.point.distance_to(other.position)
+    if not stalled:  # it blocks the other robot (and gives way): the clock restarts
+        m = replace(m, still_s=obs.time_s, anchor=obs.pose.point)
+    elif not m.chance and _room_to_pass(ctx, obs.pose.point, other):
+        # the first judgement of a meeting where there is room: the passing rule
+        return Verdict(fresh.with_meeting(replace(m, chance=True, dist_m=dist)))
+    keeps = not m.gives
+    if keeps:  # a judgement the other made way in (it came farther away) is not counted
+        kept = m.kept if dist > m.dist_m + BACKED_M else m.kept + 1
+        m = replace(m, chance=True, kept=kept, dist_m=dist, gives=kept >= KEEP_LIMIT)
+        if not m.gives:
+            return Verdict(fresh.with_meeting(m))
+    fresh = fresh.with_meeting(replace(m, chance=True, dist_m=dist))
     who = f"standoff with {other.name}" + (f" (kept its way {KEEP_LIMIT} times)" if keeps
-                                            else "")
+                                            else "" if stalled else " (it stands blocked)")
     plan = _masked_plan(ctx, obs, o)
     if plan is not None:
         ev = Event("conflict", f"{who}: replanned around {ctx.ts.names[o]}")
@@ -248,7 +354,7 @@ def retreat_target(
         s = replace(s, retreat=route, step_s=obs.time_s)
     if route:
         if obs.time_s - max(s.since_s, s.step_s) > WAIT_S:  # stuck on the way: give up
-            return Standoff(since_s=obs.time_s), None
+            return s.cleared(obs.time_s), None
         return s, route[0]
     if s.wait_until_s == math.inf:
         s = replace(s, wait_until_s=obs.time_s + WAIT_S)
@@ -257,4 +363,4 @@ def retreat_target(
             and d.position.distance_to(here) <= RANGE_M and in_the_way(d)]
     if near and obs.time_s < s.wait_until_s:
         return s, s.refuge
-    return Standoff(since_s=obs.time_s), None
+    return s.cleared(obs.time_s), None

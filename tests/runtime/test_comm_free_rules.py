@@ -4,9 +4,11 @@ robot cannot, held discs that sensing shows are gone, backing to a goal behind."
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from functools import cache
 
 from ltlfleet.control.nominal import start_progress
+from ltlfleet.coordination.standoff import TURN_S, cut_regions, gives_way
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Point, Pose
 from ltlfleet.io.scenario import parse_scenario_text
@@ -14,10 +16,12 @@ from ltlfleet.runtime.setup import Prepared, prepare
 from ltlfleet.runtime.strategies import AgentContext, Observation, SensedDisc
 from ltlfleet.runtime.strategies.comm_free_problem import track_discs
 from ltlfleet.runtime.strategies.comm_free_standoff import (
+    BLOCK_S,
     KEEP_LIMIT,
     STALL_S,
     Standoff,
     Verdict,
+    meet,
     resolve,
 )
 
@@ -46,10 +50,11 @@ def _prepared(text: str) -> Prepared:
     return prepare(parse_scenario_text(text))
 
 
-def _obs(prep: Prepared, i: int, t: float, other: SensedDisc) -> Observation:
+def _obs(prep: Prepared, i: int, t: float, other: SensedDisc, pose: Pose | None = None
+         ) -> Observation:
     ctx = prep.contexts[i]
     start = prep.scenario.robots[i].start
-    pose = Pose(start.x_m, start.y_m, start.theta_rad)
+    pose = pose or Pose(start.x_m, start.y_m, start.theta_rad)
     region = ctx.workspace.region_index_at(pose.point)
     assert region is not None
     return Observation(t, pose, Command(), region, ctx.task.initial_buchi(region),
@@ -65,8 +70,7 @@ def _disc(prep: Prepared, j: int) -> SensedDisc:
 def _judge(prep: Prepared, i: int, times: list[float]) -> list[Verdict]:
     """``resolve`` for robot i at each time, stalled since STALL_S before the first."""
     ctx: AgentContext = prep.contexts[i]
-    strategy = prep.strategies[i]
-    cuts = strategy.cuts  # type: ignore[attr-defined]
+    cuts = cut_regions(ctx.ts)
     s = Standoff(target=0, best_m=1.0, since_s=times[0] - STALL_S)
     out = []
     for t in times:
@@ -181,3 +185,77 @@ def test_the_strategy_reverses_only_back_to_the_target_the_mpc_drove_to() -> Non
     assert strategy.decide(ctx, obs, CommFreeMemory()).command.v_mps == 0.0
     other = CommFreeMemory(backing_to=obs.progress.target + 1)
     assert strategy.decide(ctx, obs, other).command.v_mps == 0.0
+
+
+def _met(prep: Prepared, i: int, t: float) -> Standoff:
+    """Robot i's memory after the tick at ``t`` on which the two first sense each other."""
+    ctx = prep.contexts[i]
+    return meet(Standoff(), ctx, _obs(prep, i, t, _disc(prep, 1 - i)), cut_regions(ctx.ts))
+
+
+def test_both_robots_of_a_meeting_keep_its_verdict_whenever_each_judges() -> None:
+    # The two meet 10 s before the shared clock's turn ticks over; robot a is stalled
+    # and judges just before it, robot b just after it, when a has already moved 0.3 m
+    # back. Judged afresh on the clock (and the positions) of each judgement, both gave
+    # way: the verdict must be the meeting's, taken on its first tick.
+    prep = _prepared(CORRIDOR)
+    ctxs = prep.contexts
+    cuts = cut_regions(ctxs[0].ts)
+    start = TURN_S - 10.0
+    mems = [_met(prep, i, start) for i in (0, 1)]
+    sides = [(r.name, ctxs[0].workspace.region_index_at(Point(r.start.x_m, r.start.y_m)),
+              Point(r.start.x_m, r.start.y_m)) for r in prep.scenario.robots]
+    fresh = [gives_way(ctxs[0].ts, cuts, ctxs[0].centres, sides[0], sides[1], 0),  # type: ignore[arg-type]
+             gives_way(ctxs[0].ts, cuts, ctxs[0].centres, sides[1], sides[0], 1)]  # type: ignore[arg-type]
+    assert fresh[0] == fresh[1]  # what judging afresh on the clock did: both (or neither)
+    verdicts = []
+    for i, t in ((0, TURN_S - 0.5), (1, TURN_S + 0.5)):
+        pose = None
+        other = _disc(prep, 1 - i)
+        if i == 1:  # robot a has moved 0.3 m back (towards x = 0) meanwhile
+            other = SensedDisc("robot", other.name, Point(other.position.x_m - 0.3,
+                               other.position.y_m), 0.0, 0.0, other.radius_m)
+        s = replace(mems[i], target=0, best_m=1.0, since_s=t - STALL_S)
+        verdicts.append(resolve(ctxs[i], _obs(prep, i, t, other, pose), s, cuts))
+    assert sorted(_gave_way(v) for v in verdicts) == [False, True]
+    for i in (0, 1):  # and the verdict is the one of the meeting's first tick
+        m = mems[i].meeting(prep.scenario.robots[1 - i].name)
+        assert m is not None and m.start_s == start
+        assert _gave_way(verdicts[i]) == m.gives(TURN_S)
+    # a meeting longer than TURN_S reverses the verdict (the ways here are close)
+    m0, m1 = (mems[i].meeting(prep.scenario.robots[1 - i].name) for i in (0, 1))
+    assert m0 is not None and m1 is not None
+    for t in (start, start + TURN_S - 0.1, start + TURN_S + 0.1, start + 2.5 * TURN_S):
+        assert m0.gives(t) != m1.gives(t)
+    assert m0.gives(start) != m0.gives(start + TURN_S + 0.1)
+
+
+def test_a_giver_that_is_not_stalled_steps_aside_for_a_robot_standing_still_beside_it() -> None:
+    # A robot that keeps making progress (e.g. crossing back and forth over the edge of
+    # its goal region, each crossing an accepting visit) is never stalled, so it never
+    # judged, and the robot it stood in front of waited (eval corridor-0003 of seed 9:
+    # robot2 stalled 77 s beside robot0). Now the one of the two that gives way in the
+    # meeting steps aside once the other has stood still beside it for BLOCK_S.
+    prep = _prepared(CORRIDOR)
+    cuts = cut_regions(prep.contexts[0].ts)
+    gives = [_met(prep, i, 0.0).meeting(prep.scenario.robots[1 - i].name) for i in (0, 1)]
+    giver = [m is not None and m.gives(0.0) for m in gives].index(True)
+
+    def first_give_way(i: int, vx_mps: float) -> float | None:
+        ctx, s = prep.contexts[i], _met(prep, i, 0.0)
+        d = _disc(prep, 1 - i)
+        other = SensedDisc("robot", d.name, d.position, vx_mps, 0.0, d.radius_m)
+        for k in range(1, 80):
+            t = 0.1 * k
+            obs = _obs(prep, i, t, other)
+            s = replace(meet(s, ctx, obs, cuts), target=0, best_m=1.0, since_s=t)  # progress
+            v = resolve(ctx, obs, s, cuts)
+            if _gave_way(v):
+                return t
+            s = v.standoff
+        return None
+
+    t = first_give_way(giver, 0.0)
+    assert t is not None and BLOCK_S <= t <= BLOCK_S + 0.15
+    assert first_give_way(1 - giver, 0.0) is None  # the keeper goes on
+    assert first_give_way(giver, 0.2) is None  # the other robot moves: not blocked

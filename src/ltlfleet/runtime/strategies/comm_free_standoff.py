@@ -19,12 +19,14 @@ Who gives way is settled once per **meeting** (:class:`Meeting`, :func:`meet`): 
 with another robot starts on the first tick the two sense each other (the distance is
 symmetric, so with equal sensing radii both robots start it on the same tick, from the
 same two positions) and ends when neither has sensed the other for :data:`MEET_GAP_S`.
-The verdict is computed from the positions and the shared clock's turn of that first
-tick, so both robots reach it whenever each of them is stalled, and it holds for the
-whole meeting: judged afresh at every stall (on the positions of the moment, a robot
-backing off changes them; the clock's turn may tick over; sensing may drop out), the
-verdict flipped within one meeting and both robots gave way (eval corridor-0003 of
-seed 9: robot2 stalled 77 s). Where the two robots have room to pass side by side
+The verdict is computed from the positions of that first tick, so both robots reach it
+whenever each of them is stalled, and it holds for the meeting: judged afresh at every
+stall (on the positions of the moment, which a robot backing off changes; on the shared
+clock's 40 s turn, which may tick over between the two robots' judgements), the verdict
+flipped within one meeting and both robots gave way. The turns now count from the
+meeting's first tick: a meeting longer than :data:`TURN_S` reverses the verdict in its
+odd turns (where the two refuge ways are close, as before), so that of two robots that
+stay near each other one does not give way for ever. Where the two robots have room to pass side by side
 (:func:`~ltlfleet.coordination.standoff.room_to_pass`), the first judgement of a meeting
 gives no verdict (the MPC's passing rule may still get them past); the next one does.
 A robot that has kept its way in :data:`KEEP_LIMIT` judgements of one meeting against
@@ -93,12 +95,21 @@ class Meeting:
     other: str
     start_s: float
     seen_s: float  # the last tick the other robot was sensed
-    gives: bool  # whether this robot gives way in this meeting
+    even: bool  # whether this robot gives way in the even turns of the meeting,
+    odd: bool  # and in the odd ones (reversed only between refuge ways close enough)
+    forced: bool = False  # it gives way for the rest of the meeting (KEEP_LIMIT)
     kept: int = 0  # judgements of the meeting in which it kept its way
     chance: bool = False  # the passing rule had its chance (room to pass)
     dist_m: float = math.inf  # distance to the other robot at the last judgement
     still_s: float = math.inf  # since when the other has stood still near this robot,
     anchor: Point | None = None  # and where this robot stood then
+
+    def gives(self, now_s: float) -> bool:
+        """Whether this robot gives way now: the verdict of the meeting's first tick,
+        reversed in every other :data:`TURN_S` of the meeting (both robots count from
+        the same first tick), or for good after :data:`KEEP_LIMIT`."""
+        odd = int((now_s - self.start_s) // TURN_S) % 2 == 1
+        return self.forced or (self.odd if odd else self.even)
 
 
 @dataclass(frozen=True, slots=True)
@@ -158,9 +169,9 @@ def _new_meeting(ctx: AgentContext, obs: Observation, other: SensedDisc,
     if obs.region is None or o is None:
         return None
     me = (ctx.name, obs.region, obs.pose.point)
-    turn = int(obs.time_s // TURN_S)  # the shared clock: who gives way alternates
-    gives = gives_way(ctx.ts, cuts, ctx.centres, me, (other.name, o, other.position), turn)
-    return Meeting(other.name, obs.time_s, obs.time_s, gives)
+    them = (other.name, o, other.position)
+    even, odd = (gives_way(ctx.ts, cuts, ctx.centres, me, them, turn) for turn in (0, 1))
+    return Meeting(other.name, obs.time_s, obs.time_s, even, odd)
 
 
 def meet(s: Standoff, ctx: AgentContext, obs: Observation, cuts: frozenset[int]) -> Standoff:
@@ -196,7 +207,7 @@ def _blocked_by(s: Standoff, obs: Observation) -> SensedDisc | None:
     this one stayed at one spot, in a meeting in which this robot gives way."""
     for d in obs.robots:
         m = s.meeting(d.name)
-        if m is not None and m.gives and obs.time_s - m.still_s >= BLOCK_S:
+        if m is not None and m.gives(obs.time_s) and obs.time_s - m.still_s >= BLOCK_S:
             return d
     return None
 
@@ -245,11 +256,11 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     elif not m.chance and _room_to_pass(ctx, obs.pose.point, other):
         # the first judgement of a meeting where there is room: the passing rule
         return Verdict(fresh.with_meeting(replace(m, chance=True, dist_m=dist)))
-    keeps = not m.gives
+    keeps = not m.gives(obs.time_s)
     if keeps:  # a judgement the other made way in (it came farther away) is not counted
         kept = m.kept if dist > m.dist_m + BACKED_M else m.kept + 1
-        m = replace(m, chance=True, kept=kept, dist_m=dist, gives=kept >= KEEP_LIMIT)
-        if not m.gives:
+        m = replace(m, chance=True, kept=kept, dist_m=dist, forced=kept >= KEEP_LIMIT)
+        if not m.forced:
             return Verdict(fresh.with_meeting(m))
     fresh = fresh.with_meeting(replace(m, chance=True, dist_m=dist))
     who = f"standoff with {other.name}" + (f" (kept its way {KEEP_LIMIT} times)" if keeps

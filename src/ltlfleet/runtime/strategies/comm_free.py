@@ -114,7 +114,6 @@ class CommFreeStrategy:
 
     solvers: tuple[MpcSolver, ...]  # by increasing number of disc slots
     nominal: NominalStrategy
-    cuts: frozenset[int] = frozenset()  # cut regions of the free graph (standoff refuges)
     channels: tuple[str, ...] = ()
 
     def initial_memory(self) -> CommFreeMemory:
@@ -135,7 +134,7 @@ class CommFreeStrategy:
                               passing=_still_passing(obs, memory),
                               pass_hold_s=ctx.mpc.pass_hold_s,
                               sensing_radius_m=ctx.sensing_radius_m)
-        memory = replace(memory, standoff=meet(memory.standoff, ctx, obs, self.cuts))
+        memory = replace(memory, standoff=meet(memory.standoff, ctx, obs, cut_regions(ctx.ts)))
         if memory.standoff.retreating and not task_lost(ctx, obs) and obs.region is not None:
             plan_target = obs.progress.target
             standoff, refuge = retreat_target(
@@ -174,7 +173,7 @@ class CommFreeStrategy:
                 safe = self._guard(ctx, obs, base.command)  # via the region's centre
             return Decision(safe, mem, base.plan, base.events)
         held = tuple(d for d, seen in tracked if seen < obs.time_s)
-        verdict = resolve(ctx, obs, standoff, self.cuts, held)
+        verdict = resolve(ctx, obs, standoff, cut_regions(ctx.ts), held)
         plan, events = base.plan, [*base.events, *verdict.events]
         if verdict.plan is not None and obs.region is not None:
             plan = verdict.plan
@@ -341,4 +340,4 @@ def make(ctx: AgentContext) -> CommFreeStrategy:
         build_mpc(mpc, ctx.bounds, max_obstacles=k, max_static=n_static, max_traps=n_traps)
         for k in DISC_TIERS
     )
-    return CommFreeStrategy(solvers, NominalStrategy(), cut_regions(ctx.ts))
+    return CommFreeStrategy(solvers, NominalStrategy())

@@ -26,9 +26,10 @@ clock's 40 s turn, which may tick over between the two robots' judgements), the 
 flipped within one meeting and both robots gave way. The turns now count from the
 meeting's first tick: a meeting longer than :data:`TURN_S` reverses the verdict in its
 odd turns (where the two refuge ways are close, as before), so that of two robots that
-stay near each other one does not give way for ever. Where the two robots have room to pass side by side
-(:func:`~ltlfleet.coordination.standoff.room_to_pass`), the first judgement of a meeting
-gives no verdict (the MPC's passing rule may still get them past); the next one does.
+stay near each other one does not give way for ever. Where the two robots have room to
+pass side by side (:func:`~ltlfleet.coordination.standoff.room_to_pass`), the first
+judgement of a meeting gives no verdict (the MPC's passing rule may still get them
+past); the next one does.
 A robot that has kept its way in :data:`KEEP_LIMIT` judgements of one meeting against
 a robot that did not make way (it came no farther away) gives way itself, for the rest
 of the meeting: the map rule does not know the other robot's task, which may bar it

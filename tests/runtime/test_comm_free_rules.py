@@ -259,3 +259,26 @@ def test_a_giver_that_is_not_stalled_steps_aside_for_a_robot_standing_still_besi
     assert t is not None and BLOCK_S <= t <= BLOCK_S + 0.15
     assert first_give_way(1 - giver, 0.0) is None  # the keeper goes on
     assert first_give_way(giver, 0.2) is None  # the other robot moves: not blocked
+
+
+def test_a_robot_parked_in_a_corridor_steps_aside_whatever_the_meetings_verdict() -> None:
+    # A robot whose plan stays where it is (its task is done) and that stands in a cut
+    # region (a way between regions) gives way to the robot it meets there even when
+    # the map rule would have it keep its way: it has nothing to lose by stepping aside.
+    from types import SimpleNamespace
+
+    prep = _prepared(CORRIDOR)
+    cuts = cut_regions(prep.contexts[0].ts)
+    meets = [_met(prep, i, 0.0).meeting(prep.scenario.robots[1 - i].name) for i in (0, 1)]
+    keeper = [m is not None and m.gives(STALL_S) for m in meets].index(False)
+    ctx = prep.contexts[keeper]
+    s = replace(_met(prep, keeper, 0.0), target=0, best_m=1.0, since_s=0.0)
+    obs = _obs(prep, keeper, STALL_S, _disc(prep, 1 - keeper))
+    assert obs.region in cuts
+    assert not _gave_way(resolve(ctx, obs, s, cuts))  # on its way: it keeps its way
+    here = obs.region
+    parked = replace(obs, progress=start_progress(
+        SimpleNamespace(prefix=(here,), suffix=(here,)), here))  # type: ignore[arg-type]
+    assert parked.progress.stays
+    v = resolve(ctx, parked, s, cuts)
+    assert _gave_way(v) and "parked in its way" in v.events[0].detail

@@ -203,14 +203,24 @@ def _seen(m: Meeting, d: SensedDisc, obs: Observation) -> Meeting:
     return replace(m, seen_s=now)
 
 
-def _blocked_by(s: Standoff, obs: Observation) -> SensedDisc | None:
+def _blocked_by(s: Standoff, obs: Observation, parked: bool = False) -> SensedDisc | None:
     """A sensed robot that has stood still beside this one for :data:`BLOCK_S` while
-    this one stayed at one spot, in a meeting in which this robot gives way."""
+    this one stayed at one spot, in a meeting in which this robot gives way (or any
+    meeting, when this robot is ``parked``)."""
     for d in obs.robots:
         m = s.meeting(d.name)
-        if m is not None and m.gives(obs.time_s) and obs.time_s - m.still_s >= BLOCK_S:
+        if (m is not None and (parked or m.gives(obs.time_s))
+                and obs.time_s - m.still_s >= BLOCK_S):
             return d
     return None
+
+
+def _parked_in_the_way(ctx: AgentContext, obs: Observation, m: Meeting,
+                       cuts: frozenset[int]) -> bool:
+    """Whether this robot has nothing left to do where it stands (its plan stays) and
+    blocks the other robot of meeting ``m``: it stands in a cut region (a way between
+    regions), or the other one has stood still beside it for :data:`BLOCK_S`."""
+    return obs.progress.stays and (obs.region in cuts or obs.time_s - m.still_s >= BLOCK_S)
 
 
 def _nearest_robot(obs: Observation, held: tuple[SensedDisc, ...] = ()) -> SensedDisc | None:
@@ -238,7 +248,7 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     if obs.region is None or not obs.buchi:
         return Verdict(s)
     stalled = obs.time_s - s.since_s >= STALL_S
-    other = _nearest_robot(obs, held) if stalled else _blocked_by(s, obs)
+    other = _nearest_robot(obs, held) if stalled else _blocked_by(s, obs, obs.progress.stays)
     if other is None:
         return Verdict(s)
     ws = ctx.workspace
@@ -257,7 +267,8 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     elif not m.chance and _room_to_pass(ctx, obs.pose.point, other):
         # the first judgement of a meeting where there is room: the passing rule
         return Verdict(fresh.with_meeting(replace(m, chance=True, dist_m=dist)))
-    keeps = not m.gives(obs.time_s)
+    parked = _parked_in_the_way(ctx, obs, m, cuts)
+    keeps = not (m.gives(obs.time_s) or parked)
     if keeps:  # a judgement the other made way in (it came farther away) is not counted
         kept = m.kept if dist > m.dist_m + BACKED_M else m.kept + 1
         m = replace(m, chance=True, kept=kept, dist_m=dist, forced=kept >= KEEP_LIMIT)
@@ -265,6 +276,7 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
             return Verdict(fresh.with_meeting(m))
     fresh = fresh.with_meeting(replace(m, chance=True, dist_m=dist))
     who = f"standoff with {other.name}" + (f" (kept its way {KEEP_LIMIT} times)" if keeps
+                                            else " (parked in its way)" if parked
                                             else "" if stalled else " (it stands blocked)")
     plan = _masked_plan(ctx, obs, o)
     if plan is not None:

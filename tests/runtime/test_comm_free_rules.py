@@ -194,10 +194,11 @@ def _met(prep: Prepared, i: int, t: float) -> Standoff:
 
 
 def test_both_robots_of_a_meeting_keep_its_verdict_whenever_each_judges() -> None:
-    # The two meet 10 s before the shared clock's turn ticks over; robot a is stalled
-    # and judges just before it, robot b just after it, when a has already moved 0.3 m
-    # back. Judged afresh on the clock (and the positions) of each judgement, both gave
-    # way: the verdict must be the meeting's, taken on its first tick.
+    # The two meet 10 s before the shared clock's turn ticks over; the robot that gives
+    # way is stalled and judges just before it, the other one just after it, when the
+    # first has already moved 0.2 m towards the other (its MPC lunges). Judged afresh on
+    # the clock (and the positions) of each judgement, both gave way (or neither): the
+    # verdict must be the meeting's, taken on its first tick.
     prep = _prepared(CORRIDOR)
     ctxs = prep.contexts
     cuts = cut_regions(ctxs[0].ts)
@@ -208,15 +209,17 @@ def test_both_robots_of_a_meeting_keep_its_verdict_whenever_each_judges() -> Non
     fresh = [gives_way(ctxs[0].ts, cuts, ctxs[0].centres, sides[0], sides[1], 0),  # type: ignore[arg-type]
              gives_way(ctxs[0].ts, cuts, ctxs[0].centres, sides[1], sides[0], 1)]  # type: ignore[arg-type]
     assert fresh[0] == fresh[1]  # what judging afresh on the clock did: both (or neither)
-    verdicts = []
-    for i, t in ((0, TURN_S - 0.5), (1, TURN_S + 0.5)):
-        pose = None
+    giver = [bool(m.gives(start)) for m in (mems[i].meeting(prep.scenario.robots[1 - i].name)
+                                            for i in (0, 1)) if m is not None].index(True)
+    verdicts: list[Verdict] = [Verdict(Standoff()), Verdict(Standoff())]
+    for i, t in ((giver, TURN_S - 0.5), (1 - giver, TURN_S + 0.5)):
         other = _disc(prep, 1 - i)
-        if i == 1:  # robot a has moved 0.3 m back (towards x = 0) meanwhile
-            other = SensedDisc("robot", other.name, Point(other.position.x_m - 0.3,
+        if i != giver:  # the giver has come 0.2 m closer meanwhile
+            dx = 0.2 if other.position.x_m < _disc(prep, i).position.x_m else -0.2
+            other = SensedDisc("robot", other.name, Point(other.position.x_m + dx,
                                other.position.y_m), 0.0, 0.0, other.radius_m)
         s = replace(mems[i], target=0, best_m=1.0, since_s=t - STALL_S)
-        verdicts.append(resolve(ctxs[i], _obs(prep, i, t, other, pose), s, cuts))
+        verdicts[i] = resolve(ctxs[i], _obs(prep, i, t, other), s, cuts)
     assert sorted(_gave_way(v) for v in verdicts) == [False, True]
     for i in (0, 1):  # and the verdict is the one of the meeting's first tick
         m = mems[i].meeting(prep.scenario.robots[1 - i].name)

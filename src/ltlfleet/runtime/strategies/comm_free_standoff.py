@@ -79,7 +79,8 @@ make way, after which it gives way itself (the other has no way out)."""
 MEET_GAP_S = 10.0
 """A meeting ends when the two robots have not sensed each other for this long."""
 BACKED_M = 0.1
-"""A robot this much farther away than at the last judgement has made way meanwhile."""
+"""A robot this much farther away than at the last judgement (or the meeting's first
+tick) has made way meanwhile: no verdict is taken against it then."""
 STILL_MPS = 0.05
 """A sensed robot slower than this stands still."""
 BLOCK_S = 6.0
@@ -101,7 +102,8 @@ class Meeting:
     forced: bool = False  # it gives way for the rest of the meeting (KEEP_LIMIT)
     kept: int = 0  # judgements of the meeting in which it kept its way
     chance: bool = False  # the passing rule had its chance (room to pass)
-    dist_m: float = math.inf  # distance to the other robot at the last judgement
+    dist_m: float = math.inf  # distance to the other robot at the last judgement (or
+    # at the first tick of the meeting)
     still_s: float = math.inf  # since when the other has stood still near this robot,
     anchor: Point | None = None  # and where this robot stood then
 
@@ -172,7 +174,8 @@ def _new_meeting(ctx: AgentContext, obs: Observation, other: SensedDisc,
     me = (ctx.name, obs.region, obs.pose.point)
     them = (other.name, o, other.position)
     even, odd = (gives_way(ctx.ts, cuts, ctx.centres, me, them, turn) for turn in (0, 1))
-    return Meeting(other.name, obs.time_s, obs.time_s, even, odd)
+    dist = obs.pose.point.distance_to(other.position)
+    return Meeting(other.name, obs.time_s, obs.time_s, even, odd, dist_m=dist)
 
 
 def meet(s: Standoff, ctx: AgentContext, obs: Observation, cuts: frozenset[int]) -> Standoff:
@@ -217,10 +220,24 @@ def _blocked_by(s: Standoff, obs: Observation, parked: bool = False) -> SensedDi
 
 def _parked_in_the_way(ctx: AgentContext, obs: Observation, m: Meeting,
                        cuts: frozenset[int]) -> bool:
-    """Whether this robot has nothing left to do where it stands (its plan stays) and
-    blocks the other robot of meeting ``m``: it stands in a cut region (a way between
-    regions), or the other one has stood still beside it for :data:`BLOCK_S`."""
-    return obs.progress.stays and (obs.region in cuts or obs.time_s - m.still_s >= BLOCK_S)
+    """Whether this robot has nothing left to do where it stands and blocks the other
+    robot of meeting ``m``: it stands in a cut region (a way between regions), or the
+    other one has stood still beside it for :data:`BLOCK_S`."""
+    return done_here(ctx, obs) and (obs.region in cuts or obs.time_s - m.still_s >= BLOCK_S)
+
+
+def done_here(ctx: AgentContext, obs: Observation) -> bool:
+    """Whether the robot has nothing left to do where it stands: its plan stays, or its
+    task is done (V_P is 0 here and in every neighbouring region: e.g. ``<> A`` after
+    A, whose plan, for want of a region's self-loop, shuttles between two cells)."""
+    region = obs.region
+    if region is None or not obs.buchi:
+        return False
+    if obs.progress.stays:
+        return True
+    task = ctx.task
+    near = (region, *(int(j) for j in ctx.ts.neighbours(region) if ctx.ts.is_free(int(j))))
+    return all(task.potential(r, task.advance(obs.buchi, r)) == 0.0 for r in near)
 
 
 def _nearest_robot(obs: Observation, held: tuple[SensedDisc, ...] = ()) -> SensedDisc | None:
@@ -248,7 +265,7 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     if obs.region is None or not obs.buchi:
         return Verdict(s)
     stalled = obs.time_s - s.since_s >= STALL_S
-    other = _nearest_robot(obs, held) if stalled else _blocked_by(s, obs, obs.progress.stays)
+    other = _nearest_robot(obs, held) if stalled else _blocked_by(s, obs, done_here(ctx, obs))
     if other is None:
         return Verdict(s)
     ws = ctx.workspace
@@ -262,6 +279,8 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     if m is None:
         return Verdict(fresh)
     dist = obs.pose.point.distance_to(other.position)
+    if dist > m.dist_m + BACKED_M:  # it has made way since the last judgement: wait
+        return Verdict(fresh.with_meeting(replace(m, dist_m=dist)))
     if not stalled:  # it blocks the other robot (and gives way): the clock restarts
         m = replace(m, still_s=obs.time_s, anchor=obs.pose.point)
     elif not m.chance and _room_to_pass(ctx, obs.pose.point, other):
@@ -269,8 +288,8 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
         return Verdict(fresh.with_meeting(replace(m, chance=True, dist_m=dist)))
     parked = _parked_in_the_way(ctx, obs, m, cuts)
     keeps = not (m.gives(obs.time_s) or parked)
-    if keeps:  # a judgement the other made way in (it came farther away) is not counted
-        kept = m.kept if dist > m.dist_m + BACKED_M else m.kept + 1
+    if keeps:
+        kept = m.kept + 1
         m = replace(m, chance=True, kept=kept, dist_m=dist, forced=kept >= KEEP_LIMIT)
         if not m.forced:
             return Verdict(fresh.with_meeting(m))

@@ -285,3 +285,35 @@ def test_a_robot_parked_in_a_corridor_steps_aside_whatever_the_meetings_verdict(
     assert parked.progress.stays
     v = resolve(ctx, parked, s, cuts)
     assert _gave_way(v) and "parked in its way" in v.events[0].detail
+
+
+def test_the_two_sides_of_a_meeting_give_way_complementarily_at_every_turn() -> None:
+    # Seeded random positions of the two robots (free cells of both maps, anywhere in
+    # the cell): the meetings the two start on the same tick have opposite verdicts at
+    # every instant of the meeting, its odd turns included.
+    import numpy as np
+
+    from ltlfleet.runtime.strategies.comm_free_standoff import Meeting
+
+    rng = np.random.default_rng(11)
+    for text in (CORRIDOR, OPEN):
+        prep = _prepared(text)
+        ws = prep.contexts[0].workspace
+        free = [i for i in range(len(ws.regions)) if i not in ws.blocked]
+        for _ in range(20):
+            a, b = (int(x) for x in rng.choice(free, size=2, replace=False))
+            pts = [Point(ws.regions[k].centre.x_m + rng.uniform(-0.4, 0.4),
+                         ws.regions[k].centre.y_m + rng.uniform(-0.4, 0.4)) for k in (a, b)]
+            start = float(rng.uniform(0.0, 100.0))
+            meets: list[Meeting] = []
+            for i in (0, 1):
+                ctx = prep.contexts[i]
+                other = SensedDisc("robot", prep.scenario.robots[1 - i].name, pts[1 - i],
+                                   0.0, 0.0, 0.15)
+                obs = _obs(prep, i, start, other, Pose(pts[i].x_m, pts[i].y_m, 0.0))
+                obs = replace(obs, region=ws.region_index_at(pts[i]))
+                m = meet(Standoff(), ctx, obs, cut_regions(ctx.ts)).meeting(other.name)
+                assert m is not None
+                meets.append(m)
+            for t in start + np.array([0.0, 10.0, TURN_S - 0.1, TURN_S + 0.1, 95.0, 130.0]):
+                assert meets[0].gives(float(t)) != meets[1].gives(float(t))

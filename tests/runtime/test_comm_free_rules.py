@@ -14,9 +14,9 @@ from ltlfleet.geometry import Point, Pose
 from ltlfleet.io.scenario import parse_scenario_text
 from ltlfleet.runtime.setup import Prepared, prepare
 from ltlfleet.runtime.strategies import AgentContext, Observation, SensedDisc
+from ltlfleet.runtime.strategies.comm_free_meeting import BLOCK_S, Meeting
 from ltlfleet.runtime.strategies.comm_free_problem import track_discs
 from ltlfleet.runtime.strategies.comm_free_standoff import (
-    BLOCK_S,
     KEEP_LIMIT,
     STALL_S,
     Standoff,
@@ -292,8 +292,6 @@ def test_the_two_sides_of_a_meeting_give_way_complementarily_at_every_turn() -> 
     # the cell): the meetings the two start on the same tick have opposite verdicts at
     # every instant of the meeting, its odd turns included.
     import numpy as np
-
-    from ltlfleet.runtime.strategies.comm_free_standoff import Meeting
 
     rng = np.random.default_rng(11)
     for text in (CORRIDOR, OPEN):

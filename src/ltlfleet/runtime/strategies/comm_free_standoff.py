@@ -48,8 +48,6 @@ from dataclasses import dataclass, replace
 
 from ltlfleet.control.nominal import start_progress
 from ltlfleet.coordination.standoff import (
-    TURN_S,
-    gives_way,
     my_side,
     off_its_line,
     refuge_route,
@@ -59,60 +57,32 @@ from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import Point
 from ltlfleet.planning import Plan, optimal_plan
 from ltlfleet.runtime.strategies import AgentContext, Event, Observation, SensedDisc
+from ltlfleet.runtime.strategies.comm_free_meeting import (
+    KEEP_LIMIT,
+    MEET_GAP_S,
+    RANGE_M,
+    Meeting,
+    blocked_by,
+    done_here,
+    new_meeting,
+    parked_in_the_way,
+    update_meetings,
+)
 
-__all__ = ["MEET_GAP_S", "PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Meeting", "Standoff",
-           "Verdict", "meet", "resolve", "retreat_target", "update_stall"]
+__all__ = ["KEEP_LIMIT", "MEET_GAP_S", "PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Meeting",
+           "Standoff", "Verdict", "meet", "resolve", "retreat_target", "update_stall"]
 
 STALL_S = 3.0
 """Seconds without progress towards the target that make a robot stalled."""
 PROGRESS_M = 0.05
 """Progress: the distance to the target's centre fell by this much."""
-RANGE_M = 1.6
-"""Only a robot this close (centre to centre) can be the other side of a standoff."""
 AWAY_MPS = 0.05
 """A robot moving away from this one this fast is already making way."""
 WAIT_S = 20.0
 """The longest wait in a refuge before replanning anyway."""
-KEEP_LIMIT = 3
-"""Judgements of one meeting in which a robot keeps its way against one that does not
-make way, after which it gives way itself (the other has no way out)."""
-MEET_GAP_S = 10.0
-"""A meeting ends when the two robots have not sensed each other for this long."""
 BACKED_M = 0.1
 """A robot this much farther away than at the last judgement (or the meeting's first
-tick) has made way meanwhile: no verdict is taken against it then."""
-STILL_MPS = 0.05
-"""A sensed robot slower than this stands still."""
-BLOCK_S = 6.0
-"""A robot that has stood still this long within :data:`RANGE_M` of this one, while this
-one stayed within :data:`HOVER_M` of one spot, is blocked by it (:func:`resolve`)."""
-HOVER_M = 0.5
-"""How far a robot may move about and still count as staying at one spot."""
-
-
-@dataclass(frozen=True, slots=True)
-class Meeting:
-    """One meeting with robot ``other`` and its verdict, held until the meeting ends."""
-
-    other: str
-    start_s: float
-    seen_s: float  # the last tick the other robot was sensed
-    even: bool  # whether this robot gives way in the even turns of the meeting,
-    odd: bool  # and in the odd ones (reversed only between refuge ways close enough)
-    forced: bool = False  # it gives way for the rest of the meeting (KEEP_LIMIT)
-    kept: int = 0  # judgements of the meeting in which it kept its way
-    chance: bool = False  # the passing rule had its chance (room to pass)
-    dist_m: float = math.inf  # distance to the other robot at the last judgement (or
-    # at the first tick of the meeting)
-    still_s: float = math.inf  # since when the other has stood still near this robot,
-    anchor: Point | None = None  # and where this robot stood then
-
-    def gives(self, now_s: float) -> bool:
-        """Whether this robot gives way now: the verdict of the meeting's first tick,
-        reversed in every other :data:`TURN_S` of the meeting (both robots count from
-        the same first tick), or for good after :data:`KEEP_LIMIT`."""
-        odd = int((now_s - self.start_s) // TURN_S) % 2 == 1
-        return self.forced or (self.odd if odd else self.even)
+tick) has made way meanwhile: the judgement does not count towards :data:`KEEP_LIMIT`."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -165,79 +135,10 @@ def update_stall(s: Standoff, target: int, here: Point, goal: Point, now_s: floa
     return s
 
 
-def _new_meeting(ctx: AgentContext, obs: Observation, other: SensedDisc,
-                 cuts: frozenset[int]) -> Meeting | None:
-    """A meeting starting now, its verdict from the two positions and the clock's turn."""
-    o = ctx.workspace.region_index_at(other.position)
-    if obs.region is None or o is None:
-        return None
-    me = (ctx.name, obs.region, obs.pose.point)
-    them = (other.name, o, other.position)
-    even, odd = (gives_way(ctx.ts, cuts, ctx.centres, me, them, turn) for turn in (0, 1))
-    dist = obs.pose.point.distance_to(other.position)
-    return Meeting(other.name, obs.time_s, obs.time_s, even, odd, dist_m=dist)
-
-
 def meet(s: Standoff, ctx: AgentContext, obs: Observation, cuts: frozenset[int]) -> Standoff:
-    """The meetings after this tick: a sensed robot refreshes its meeting or starts one,
-    and a meeting whose robot has not been sensed for :data:`MEET_GAP_S` ends."""
-    now = obs.time_s
-    sensed = {d.name: d for d in obs.robots}
-    ms = [_seen(m, sensed[m.other], obs) if m.other in sensed else m for m in s.meetings]
-    ms = [m for m in ms if now - m.seen_s <= MEET_GAP_S]
-    known = {m.other for m in ms}
-    for d in obs.robots:
-        if d.name not in known and (m := _new_meeting(ctx, obs, d, cuts)) is not None:
-            ms.append(m)
-    new = tuple(ms)
+    """The memory with the meetings after this tick (:func:`update_meetings`)."""
+    new = update_meetings(s.meetings, ctx, obs, cuts)
     return s if new == s.meetings else replace(s, meetings=new)
-
-
-def _seen(m: Meeting, d: SensedDisc, obs: Observation) -> Meeting:
-    """Meeting ``m`` with its robot sensed as ``d`` now: the clock of how long it has
-    stood still beside this robot, which stays at one spot, runs on or restarts."""
-    here, now = obs.pose.point, obs.time_s
-    still = (math.hypot(d.vx_mps, d.vy_mps) < STILL_MPS
-             and d.position.distance_to(here) <= RANGE_M)
-    if not still:
-        return replace(m, seen_s=now, still_s=math.inf, anchor=None)
-    if m.anchor is None or m.anchor.distance_to(here) > HOVER_M:
-        return replace(m, seen_s=now, still_s=now, anchor=here)
-    return replace(m, seen_s=now)
-
-
-def _blocked_by(s: Standoff, obs: Observation, parked: bool = False) -> SensedDisc | None:
-    """A sensed robot that has stood still beside this one for :data:`BLOCK_S` while
-    this one stayed at one spot, in a meeting in which this robot gives way (or any
-    meeting, when this robot is ``parked``)."""
-    for d in obs.robots:
-        m = s.meeting(d.name)
-        if (m is not None and (parked or m.gives(obs.time_s))
-                and obs.time_s - m.still_s >= BLOCK_S):
-            return d
-    return None
-
-
-def _parked_in_the_way(ctx: AgentContext, obs: Observation, m: Meeting,
-                       cuts: frozenset[int]) -> bool:
-    """Whether this robot has nothing left to do where it stands and blocks the other
-    robot of meeting ``m``: it stands in a cut region (a way between regions), or the
-    other one has stood still beside it for :data:`BLOCK_S`."""
-    return done_here(ctx, obs) and (obs.region in cuts or obs.time_s - m.still_s >= BLOCK_S)
-
-
-def done_here(ctx: AgentContext, obs: Observation) -> bool:
-    """Whether the robot has nothing left to do where it stands: its plan stays, or its
-    task is done (V_P is 0 here and in every neighbouring region: e.g. ``<> A`` after
-    A, whose plan, for want of a region's self-loop, shuttles between two cells)."""
-    region = obs.region
-    if region is None or not obs.buchi:
-        return False
-    if obs.progress.stays:
-        return True
-    task = ctx.task
-    near = (region, *(int(j) for j in ctx.ts.neighbours(region) if ctx.ts.is_free(int(j))))
-    return all(task.potential(r, task.advance(obs.buchi, r)) == 0.0 for r in near)
 
 
 def _nearest_robot(obs: Observation, held: tuple[SensedDisc, ...] = ()) -> SensedDisc | None:
@@ -265,7 +166,8 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     if obs.region is None or not obs.buchi:
         return Verdict(s)
     stalled = obs.time_s - s.since_s >= STALL_S
-    other = _nearest_robot(obs, held) if stalled else _blocked_by(s, obs, done_here(ctx, obs))
+    other = (_nearest_robot(obs, held) if stalled
+             else blocked_by(s.meetings, obs, done_here(ctx, obs)))
     if other is None:
         return Verdict(s)
     ws = ctx.workspace
@@ -275,21 +177,19 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     fresh = replace(s, since_s=obs.time_s, best_m=math.inf)  # judge again after STALL_S
     if other in obs.robots and _making_way(obs.pose.point, other):  # it gives way already
         return Verdict(fresh)
-    m = s.meeting(other.name) or _new_meeting(ctx, obs, other, cuts)
+    m = s.meeting(other.name) or new_meeting(ctx, obs, other, cuts)
     if m is None:
         return Verdict(fresh)
     dist = obs.pose.point.distance_to(other.position)
-    if dist > m.dist_m + BACKED_M:  # it has made way since the last judgement: wait
-        return Verdict(fresh.with_meeting(replace(m, dist_m=dist)))
     if not stalled:  # it blocks the other robot (and gives way): the clock restarts
         m = replace(m, still_s=obs.time_s, anchor=obs.pose.point)
     elif not m.chance and _room_to_pass(ctx, obs.pose.point, other):
         # the first judgement of a meeting where there is room: the passing rule
         return Verdict(fresh.with_meeting(replace(m, chance=True, dist_m=dist)))
-    parked = _parked_in_the_way(ctx, obs, m, cuts)
+    parked = parked_in_the_way(ctx, obs, m, cuts)
     keeps = not (m.gives(obs.time_s) or parked)
-    if keeps:
-        kept = m.kept + 1
+    if keeps:  # a judgement the other made way in (it came farther away) is not counted
+        kept = m.kept if dist > m.dist_m + BACKED_M else m.kept + 1
         m = replace(m, chance=True, kept=kept, dist_m=dist, forced=kept >= KEEP_LIMIT)
         if not m.forced:
             return Verdict(fresh.with_meeting(m))

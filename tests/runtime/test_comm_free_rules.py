@@ -4,21 +4,24 @@ robot cannot, held discs that sensing shows are gone, backing to a goal behind."
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from functools import cache
 
 from ltlfleet.control.nominal import start_progress
-from ltlfleet.coordination.standoff import cut_regions
+from ltlfleet.coordination.standoff import TURN_S, cut_regions, gives_way
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Point, Pose
 from ltlfleet.io.scenario import parse_scenario_text
 from ltlfleet.runtime.setup import Prepared, prepare
 from ltlfleet.runtime.strategies import AgentContext, Observation, SensedDisc
+from ltlfleet.runtime.strategies.comm_free_meeting import BLOCK_S, Meeting
 from ltlfleet.runtime.strategies.comm_free_problem import track_discs
 from ltlfleet.runtime.strategies.comm_free_standoff import (
     KEEP_LIMIT,
     STALL_S,
     Standoff,
     Verdict,
+    meet,
     resolve,
 )
 
@@ -47,10 +50,11 @@ def _prepared(text: str) -> Prepared:
     return prepare(parse_scenario_text(text))
 
 
-def _obs(prep: Prepared, i: int, t: float, other: SensedDisc) -> Observation:
+def _obs(prep: Prepared, i: int, t: float, other: SensedDisc, pose: Pose | None = None
+         ) -> Observation:
     ctx = prep.contexts[i]
     start = prep.scenario.robots[i].start
-    pose = Pose(start.x_m, start.y_m, start.theta_rad)
+    pose = pose or Pose(start.x_m, start.y_m, start.theta_rad)
     region = ctx.workspace.region_index_at(pose.point)
     assert region is not None
     return Observation(t, pose, Command(), region, ctx.task.initial_buchi(region),
@@ -92,9 +96,10 @@ def test_the_robot_that_keeps_its_way_gives_way_after_keep_limit_judgements() ->
     verdicts = _judge(prep, keeper, times)
     assert [_gave_way(v) for v in verdicts] == [False] * (KEEP_LIMIT - 1) + [True]
     assert f"kept its way {KEEP_LIMIT} times" in verdicts[-1].events[0].detail
-    # a pause longer than 2 STALL_S between judgements starts the count again
-    late = _judge(prep, keeper, [times[0], times[0] + 3 * STALL_S, times[0] + 4 * STALL_S])
-    assert not any(_gave_way(v) for v in late[:2])
+    # the count belongs to the meeting: pauses between judgements do not restart it
+    # (counted in a row within 2 STALL_S, a robot judging every 7 s never gave way)
+    late = _judge(prep, keeper, [times[0], times[0] + 3 * STALL_S, times[0] + 6 * STALL_S])
+    assert [_gave_way(v) for v in late] == [False] * (KEEP_LIMIT - 1) + [True]
 
 
 def test_where_there_is_room_to_pass_the_first_judgement_leaves_it_to_the_passing_rule() -> None:
@@ -102,7 +107,8 @@ def test_where_there_is_room_to_pass_the_first_judgement_leaves_it_to_the_passin
     for i in (0, 1):
         first, second = _judge(prep, i, [STALL_S, 2 * STALL_S])
         assert not _gave_way(first)
-        assert second.standoff.kept == 1 or _gave_way(second)  # judged by the rule now
+        m = second.standoff.meeting(prep.scenario.robots[1 - i].name)
+        assert (m is not None and m.kept == 1) or _gave_way(second)  # judged by the rule now
     corridor = _prepared(CORRIDOR)
     assert any(_gave_way(_judge(corridor, i, [STALL_S])[0]) for i in (0, 1))
 
@@ -179,3 +185,133 @@ def test_the_strategy_reverses_only_back_to_the_target_the_mpc_drove_to() -> Non
     assert strategy.decide(ctx, obs, CommFreeMemory()).command.v_mps == 0.0
     other = CommFreeMemory(backing_to=obs.progress.target + 1)
     assert strategy.decide(ctx, obs, other).command.v_mps == 0.0
+
+
+def _met(prep: Prepared, i: int, t: float) -> Standoff:
+    """Robot i's memory after the tick at ``t`` on which the two first sense each other."""
+    ctx = prep.contexts[i]
+    return meet(Standoff(), ctx, _obs(prep, i, t, _disc(prep, 1 - i)), cut_regions(ctx.ts))
+
+
+def test_both_robots_of_a_meeting_keep_its_verdict_whenever_each_judges() -> None:
+    # The two meet 10 s before the shared clock's turn ticks over; the robot that gives
+    # way is stalled and judges just before it, the other one just after it, when the
+    # first has already moved 0.2 m towards the other (its MPC lunges). Judged afresh on
+    # the clock (and the positions) of each judgement, both gave way (or neither): the
+    # verdict must be the meeting's, taken on its first tick.
+    prep = _prepared(CORRIDOR)
+    ctxs = prep.contexts
+    cuts = cut_regions(ctxs[0].ts)
+    start = TURN_S - 10.0
+    mems = [_met(prep, i, start) for i in (0, 1)]
+    sides = [(r.name, ctxs[0].workspace.region_index_at(Point(r.start.x_m, r.start.y_m)),
+              Point(r.start.x_m, r.start.y_m)) for r in prep.scenario.robots]
+    fresh = [gives_way(ctxs[0].ts, cuts, ctxs[0].centres, sides[0], sides[1], 0),  # type: ignore[arg-type]
+             gives_way(ctxs[0].ts, cuts, ctxs[0].centres, sides[1], sides[0], 1)]  # type: ignore[arg-type]
+    assert fresh[0] == fresh[1]  # what judging afresh on the clock did: both (or neither)
+    giver = [bool(m.gives(start)) for m in (mems[i].meeting(prep.scenario.robots[1 - i].name)
+                                            for i in (0, 1)) if m is not None].index(True)
+    verdicts: list[Verdict] = [Verdict(Standoff()), Verdict(Standoff())]
+    for i, t in ((giver, TURN_S - 0.5), (1 - giver, TURN_S + 0.5)):
+        other = _disc(prep, 1 - i)
+        if i != giver:  # the giver has come 0.2 m closer meanwhile
+            dx = 0.2 if other.position.x_m < _disc(prep, i).position.x_m else -0.2
+            other = SensedDisc("robot", other.name, Point(other.position.x_m + dx,
+                               other.position.y_m), 0.0, 0.0, other.radius_m)
+        s = replace(mems[i], target=0, best_m=1.0, since_s=t - STALL_S)
+        verdicts[i] = resolve(ctxs[i], _obs(prep, i, t, other), s, cuts)
+    assert sorted(_gave_way(v) for v in verdicts) == [False, True]
+    for i in (0, 1):  # and the verdict is the one of the meeting's first tick
+        m = mems[i].meeting(prep.scenario.robots[1 - i].name)
+        assert m is not None and m.start_s == start
+        assert _gave_way(verdicts[i]) == m.gives(TURN_S)
+    # a meeting longer than TURN_S reverses the verdict (the ways here are close)
+    m0, m1 = (mems[i].meeting(prep.scenario.robots[1 - i].name) for i in (0, 1))
+    assert m0 is not None and m1 is not None
+    for t in (start, start + TURN_S - 0.1, start + TURN_S + 0.1, start + 2.5 * TURN_S):
+        assert m0.gives(t) != m1.gives(t)
+    assert m0.gives(start) != m0.gives(start + TURN_S + 0.1)
+
+
+def test_a_giver_that_is_not_stalled_steps_aside_for_a_robot_standing_still_beside_it() -> None:
+    # A robot that keeps making progress (e.g. crossing back and forth over the edge of
+    # its goal region, each crossing an accepting visit) is never stalled, so it never
+    # judged, and the robot it stood in front of waited (eval corridor-0003 of seed 9:
+    # robot2 stalled 77 s beside robot0). Now the one of the two that gives way in the
+    # meeting steps aside once the other has stood still beside it for BLOCK_S.
+    prep = _prepared(CORRIDOR)
+    cuts = cut_regions(prep.contexts[0].ts)
+    gives = [_met(prep, i, 0.0).meeting(prep.scenario.robots[1 - i].name) for i in (0, 1)]
+    giver = [m is not None and m.gives(0.0) for m in gives].index(True)
+
+    def first_give_way(i: int, vx_mps: float) -> float | None:
+        ctx, s = prep.contexts[i], _met(prep, i, 0.0)
+        d = _disc(prep, 1 - i)
+        other = SensedDisc("robot", d.name, d.position, vx_mps, 0.0, d.radius_m)
+        for k in range(1, 80):
+            t = 0.1 * k
+            obs = _obs(prep, i, t, other)
+            s = replace(meet(s, ctx, obs, cuts), target=0, best_m=1.0, since_s=t)  # progress
+            v = resolve(ctx, obs, s, cuts)
+            if _gave_way(v):
+                return t
+            s = v.standoff
+        return None
+
+    t = first_give_way(giver, 0.0)
+    assert t is not None and BLOCK_S <= t <= BLOCK_S + 0.15
+    assert first_give_way(1 - giver, 0.0) is None  # the keeper goes on
+    assert first_give_way(giver, 0.2) is None  # the other robot moves: not blocked
+
+
+def test_a_robot_parked_in_a_corridor_steps_aside_whatever_the_meetings_verdict() -> None:
+    # A robot whose plan stays where it is (its task is done) and that stands in a cut
+    # region (a way between regions) gives way to the robot it meets there even when
+    # the map rule would have it keep its way: it has nothing to lose by stepping aside.
+    from types import SimpleNamespace
+
+    prep = _prepared(CORRIDOR)
+    cuts = cut_regions(prep.contexts[0].ts)
+    meets = [_met(prep, i, 0.0).meeting(prep.scenario.robots[1 - i].name) for i in (0, 1)]
+    keeper = [m is not None and m.gives(STALL_S) for m in meets].index(False)
+    ctx = prep.contexts[keeper]
+    s = replace(_met(prep, keeper, 0.0), target=0, best_m=1.0, since_s=0.0)
+    obs = _obs(prep, keeper, STALL_S, _disc(prep, 1 - keeper))
+    assert obs.region in cuts
+    assert not _gave_way(resolve(ctx, obs, s, cuts))  # on its way: it keeps its way
+    here = obs.region
+    parked = replace(obs, progress=start_progress(
+        SimpleNamespace(prefix=(here,), suffix=(here,)), here))  # type: ignore[arg-type]
+    assert parked.progress.stays
+    v = resolve(ctx, parked, s, cuts)
+    assert _gave_way(v) and "parked in its way" in v.events[0].detail
+
+
+def test_the_two_sides_of_a_meeting_give_way_complementarily_at_every_turn() -> None:
+    # Seeded random positions of the two robots (free cells of both maps, anywhere in
+    # the cell): the meetings the two start on the same tick have opposite verdicts at
+    # every instant of the meeting, its odd turns included.
+    import numpy as np
+
+    rng = np.random.default_rng(11)
+    for text in (CORRIDOR, OPEN):
+        prep = _prepared(text)
+        ws = prep.contexts[0].workspace
+        free = [i for i in range(len(ws.regions)) if i not in ws.blocked]
+        for _ in range(20):
+            a, b = (int(x) for x in rng.choice(free, size=2, replace=False))
+            pts = [Point(ws.regions[k].centre.x_m + rng.uniform(-0.4, 0.4),
+                         ws.regions[k].centre.y_m + rng.uniform(-0.4, 0.4)) for k in (a, b)]
+            start = float(rng.uniform(0.0, 100.0))
+            meets: list[Meeting] = []
+            for i in (0, 1):
+                ctx = prep.contexts[i]
+                other = SensedDisc("robot", prep.scenario.robots[1 - i].name, pts[1 - i],
+                                   0.0, 0.0, 0.15)
+                obs = _obs(prep, i, start, other, Pose(pts[i].x_m, pts[i].y_m, 0.0))
+                obs = replace(obs, region=ws.region_index_at(pts[i]))
+                m = meet(Standoff(), ctx, obs, cut_regions(ctx.ts)).meeting(other.name)
+                assert m is not None
+                meets.append(m)
+            for t in start + np.array([0.0, 10.0, TURN_S - 0.1, TURN_S + 0.1, 95.0, 130.0]):
+                assert meets[0].gives(float(t)) != meets[1].gives(float(t))

@@ -42,7 +42,7 @@ from typing import Literal
 
 import numpy as np
 
-from ltlfleet.control.nominal import PlanProgress, nominal_command, start_progress
+from ltlfleet.control.nominal import PlanProgress, start_progress
 from ltlfleet.control.tree.sampling import LocalTreeResult, grow_local_tree
 from ltlfleet.control.tree.steering import end_pose
 from ltlfleet.coordination import Conflict, LocalTrajectory
@@ -57,6 +57,7 @@ from ltlfleet.runtime.strategies import local_comm_jam as jam
 from ltlfleet.runtime.strategies.local_comm_exchange import CHANNEL
 from ltlfleet.runtime.strategies.local_comm_motion import (
     conflict_regions,
+    drive,
     guard,
     people_coming,
     replan,
@@ -194,7 +195,7 @@ class LocalCommStrategy:
             return self._yield(ctx, obs, mem, higher, events)
         mem = replace(mem, mode="plan", yielding_to=frozenset(), waiting=False)
         goal = mem.via if mem.via is not None else ctx.centres[progress.target]
-        want = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds)
+        want = drive(ctx, obs.pose, goal, progress)
         cmd = guard(ctx, obs, want)
         blocked = mem.blocked_s + ctx.dt_s if cmd != want else 0.0
         mem = replace(mem, blocked_s=blocked)

@@ -38,6 +38,7 @@ __all__ = [
     "local_trajectory",
     "outranking",
     "people_in_the_way",
+    "person_reach_m",
     "received",
 ]
 
@@ -97,13 +98,27 @@ def outranking(
     ]
 
 
+def person_reach_m(ctx: AgentContext) -> float:
+    """How near a person's path (to its disc) counts as in the robot's way: the footprint
+    and the gap the safety stop keeps (``stop_distance_m``)."""
+    return ctx.footprint_radius_m + ctx.local_comm.stop_distance_m
+
+
 def people_in_the_way(ctx: AgentContext, obs: Observation, me: LocalTrajectory) -> list[Conflict]:
-    """Sensed people in the way of ``me`` (coordination.people): they outrank me."""
+    """Sensed people in the way of ``me`` (coordination.people): they outrank me.
+
+    "In the way" has one reach, :func:`person_reach_m`, here and in the tree that gives
+    way to people (its leaf is where a person's path keeps that reach from the robot).
+    With R_safe added here (0.8 m between a person's centre and the robot's path, where
+    the tree's leaf keeps 0.5 m), a robot stepped aside was still "in the way" of the
+    same walker when it looked at its plan again, and waited for every walker within
+    0.8 m of its route to pass (crowd-0002 of the seed-9 batch: 32 s of 180 s standing).
+    """
     people = [(d.name, d.disc) for d in obs.people]
     if not people:
         return []
     lc = ctx.local_comm
-    near = ctx.footprint_radius_m + lc.stop_distance_m + lc.safe_radius_m
+    near = person_reach_m(ctx)
     return list(person_conflicts(
         ctx.workspace, me, people, sensing_radius_m=ctx.sensing_radius_m,
         step_m=lc.trajectory_step_m, horizon_s=PERSON_HORIZON_S, near_m=near,

@@ -52,7 +52,7 @@ def tree_context(
     return TreeContext(
         ctx.workspace, ctx.task, ctx.bounds, ctx.local_comm, ctx.sensing_radius_m,
         ctx.footprint_radius_m, frozenset() if give_way else o_conf, sensed(obs), give_way,
-        ctx.footprint_radius_m + ctx.local_comm.stop_distance_m, PERSON_HORIZON_S,
+        exchange.person_reach_m(ctx), PERSON_HORIZON_S,
     )
 
 

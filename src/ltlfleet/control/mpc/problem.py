@@ -35,6 +35,9 @@ class MpcProblem:
     ``traps`` the regions of the robot's current trap set (G_i). ``workspace`` keeps the
     predicted positions inside the arena (soft). ``robot_radius_m`` inflates the
     obstacles (discs and shapes), so distances are measured from the robot's centre.
+    ``robots`` lists the discs whose 1/dist penalty vanishes at ``robot_influence_m``
+    instead of ``influence_m`` (comm-free: the sensed robots not in the way to the
+    target; docs/mpc.md, cost).
     """
 
     target: Point
@@ -44,6 +47,7 @@ class MpcProblem:
     traps: tuple[Shape, ...] = ()
     workspace: Box | None = None
     robot_radius_m: float = 0.0
+    robots: frozenset[int] = frozenset()  # indices into ``moving`` of the sensed robots
 
 
 @dataclass(frozen=True, slots=True)

@@ -76,6 +76,16 @@ def test_wilson_interval_against_scipy(k: int, n: int) -> None:
     assert lo == pytest.approx(ci.low, abs=1e-9) and hi == pytest.approx(ci.high, abs=1e-9)
 
 
+def test_wilson_interval_holds_the_proportion_even_at_the_ends() -> None:
+    """All or none successes: p is an end of its interval (rounding put 941/941 outside,
+    and the report's error bar went negative: matplotlib raised on a 300-scenario batch)."""
+    for n in range(1, 1200):
+        for k in {0, 1, n // 2, n - 1, n}:
+            lo, hi = wilson_interval(k, n)
+            assert lo <= k / n <= hi
+        assert wilson_interval(n, n)[1] == 1.0 and wilson_interval(0, n)[0] == 0.0
+
+
 def test_wilson_interval_known_values() -> None:
     assert wilson_interval(0, 10) == pytest.approx((0.0, 0.27754), abs=1e-5)
     assert wilson_interval(5, 10) == pytest.approx((0.23659, 0.76341), abs=1e-5)

@@ -61,7 +61,7 @@ class MpcParams(_Frozen):
         0.75, ge=0, description="1/dist penalties vanish beyond this distance (0: never)"
     )
     robot_influence_m: float = Field(
-        0.45, ge=0, description="the same for sensed robots (they run the same shield)"
+        0.75, ge=0, description="the same for sensed robots (they run the same shield)"
     )
     smoothing_m: float = Field(0.05, gt=0, description="log-sum-exp length for polygon corners")
     clearance_m: float = Field(0.05, ge=0, description="extra margin added to obstacle radii")

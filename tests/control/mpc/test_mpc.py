@@ -268,16 +268,16 @@ def test_a_robot_behind_driving_away_does_not_slow_it(solver: MpcSolver) -> None
         assert min(speeds) >= BOUNDS.v_max_mps - 1e-3, vx
 
 
-def test_a_robot_beside_the_row_does_not_bend_the_path_a_person_there_does(
-    solver: MpcSolver,
-) -> None:
+def test_a_robot_beside_the_row_does_not_bend_the_path_a_person_there_does() -> None:
     """Pace (issue 11): a robot standing 0.85 m beside the row (0.5 m between the
-    footprints plus clearance) is not in the way: with ``robot_influence_m`` (0.45 m) its
-    penalty is cut off and the MPC drives the row straight at v_max. A person at the
-    same spot keeps ``influence_m`` (0.75 m) and the MPC still gives it room. With the
-    people's cut-off for robots too (the old behaviour), robots in neighbouring cells
-    pushed each other off their lines all the time (seed-9 grids: 26% more distance
-    driven than nominal to the first cycle)."""
+    footprints plus clearance) is not in the way: with ``robot_influence_m`` at 0.45 m
+    (the default is the people's 0.75 m: docs/mpc.md, cost) its penalty is cut off and
+    the MPC drives the row straight at v_max. A person at the same spot keeps
+    ``influence_m`` (0.75 m) and the MPC still gives it room. With the people's cut-off
+    for robots too (the default), robots in neighbouring cells push each other off their
+    lines (seed-9 grids: 26% more distance driven than nominal to the first cycle)."""
+    solver = build_mpc(MpcParams(robot_influence_m=0.45), BOUNDS, max_obstacles=2,
+                       max_static=1, max_traps=2)
     side = MovingDisc(2.5, 1.5 + 0.85, ROBOT_R, 0.0, 0.0)
     robot_drift: list[float] = []
     speeds = _free_row(solver, (side,), 40, robots=frozenset({0}), drift=robot_drift)

@@ -132,7 +132,8 @@ def test_a_held_disc_that_would_be_sensed_where_it_is_held_is_dropped() -> None:
 
 
 def test_a_goal_behind_is_driven_to_backwards_not_turned_to_on_the_spot() -> None:
-    from ltlfleet.runtime.strategies.comm_free import REVERSE_RAD, drive_to
+    from ltlfleet.control.nominal import REVERSE_RAD
+    from ltlfleet.runtime.strategies.comm_free import drive_to
 
     ctx = _prepared(CORRIDOR).contexts[0]
     here = Pose(1.0, 1.0, 0.0)

@@ -56,6 +56,7 @@ if TYPE_CHECKING:
     from ltlfleet.planning import Plan
 
 __all__ = [
+    "REVERSE_RAD",
     "PlanProgress",
     "advance_progress",
     "nominal_command",
@@ -63,9 +64,13 @@ __all__ = [
     "route_guard",
     "route_regions",
     "start_progress",
+    "two_way_command",
 ]
 
 _STOP = Command(0.0, 0.0)
+
+REVERSE_RAD = 2.0
+"""A target this far off the heading is driven to backwards (:func:`two_way_command`)."""
 
 
 def nominal_command(
@@ -94,6 +99,24 @@ def nominal_command(
     blend = 1.0 - abs_err / params.turn_in_place_rad
     speed = bounds.v_max_mps * min(1.0, dist / params.slow_radius_m)
     return Command(speed * blend, w)
+
+
+def two_way_command(
+    pose: Pose, target: Point, params: NominalParams, bounds: UnicycleParams
+) -> Command:
+    """:func:`nominal_command`, driven backwards when ``target`` lies more than
+    :data:`REVERSE_RAD` off the heading (along the same straight line).
+
+    The unicycle drives both ways; turning on the spot at ``w_max`` (0.35 rad/s) costs
+    9 s a half turn. Callers decide where reversing is allowed: not towards the region
+    just left, where backing up shuttles across the shared edge.
+    """
+    err = wrap_angle(math.atan2(target.y_m - pose.y_m, target.x_m - pose.x_m) - pose.theta_rad)
+    if abs(err) <= REVERSE_RAD:
+        return nominal_command(pose, target, params, bounds)
+    back = Pose(pose.x_m, pose.y_m, wrap_angle(pose.theta_rad + math.pi))
+    cmd = nominal_command(back, target, params, bounds)
+    return Command(-cmd.v_mps, cmd.w_radps)
 
 
 def nominal_waypoint(

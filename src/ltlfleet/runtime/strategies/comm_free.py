@@ -48,12 +48,13 @@ from ltlfleet.control.nominal import (
     nominal_command,
     nominal_waypoint,
     start_progress,
+    two_way_command,
 )
 from ltlfleet.coordination.motion import detour_point, trap_stop, wall_stop
 from ltlfleet.coordination.people import crossing_ahead
 from ltlfleet.coordination.standoff import cut_regions
 from ltlfleet.dynamics import Command
-from ltlfleet.geometry import Point, Pose, wrap_angle
+from ltlfleet.geometry import Point, Pose
 from ltlfleet.planning import Plan, avoid_regions
 from ltlfleet.runtime.strategies import (
     AgentContext,
@@ -86,7 +87,6 @@ __all__ = ["CommFreeMemory", "CommFreeStrategy", "make", "mpc_problem_for", "sta
 
 DETOUR_MARGIN_M = 0.03  # clearance asked of the straight line to the next waypoint
 LET_PASS_KEEP_M = 0.35  # a crossing person this far from the footprint: wait, no MPC
-REVERSE_RAD = 2.0  # a waypoint this far off the heading is driven to backwards
 STILL_MPS, STILL_RADPS = 0.02, 0.05  # a command this small stands still
 
 
@@ -297,7 +297,7 @@ def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed:
 
 def drive_to(pose: Pose, goal: Point, ctx: AgentContext, *, reverse: bool = True) -> Command:
     """The nominal turn-then-go command towards ``goal``; with ``reverse``, driven
-    backwards when the goal lies more than :data:`REVERSE_RAD` off the heading.
+    backwards (:func:`~ltlfleet.control.nominal.two_way_command`).
 
     The unicycle drives both ways (the MPC backs off at full speed); turning on the spot
     at ``w_max`` (0.35 rad/s) costs 9 s for a half turn. In the seed-7 eval misses the
@@ -308,12 +308,8 @@ def drive_to(pose: Pose, goal: Point, ctx: AgentContext, *, reverse: bool = True
     one, a robot allowed to reverse anywhere shuttled across their shared edge every
     tick (exp3: 671 "cycles" in 200 s).
     """
-    err = wrap_angle(math.atan2(goal.y_m - pose.y_m, goal.x_m - pose.x_m) - pose.theta_rad)
-    if not reverse or abs(err) <= REVERSE_RAD:
-        return nominal_command(pose, goal, ctx.nominal, ctx.bounds)
-    back = Pose(pose.x_m, pose.y_m, wrap_angle(pose.theta_rad + math.pi))
-    cmd = nominal_command(back, goal, ctx.nominal, ctx.bounds)
-    return Command(-cmd.v_mps, cmd.w_radps)
+    command = two_way_command if reverse else nominal_command
+    return command(pose, goal, ctx.nominal, ctx.bounds)
 
 
 def task_has_traps(ctx: AgentContext) -> bool:

@@ -10,24 +10,21 @@ from __future__ import annotations
 
 import math
 
-from ltlfleet.control.nominal import PlanProgress, nominal_command
+from ltlfleet.control.nominal import PlanProgress, nominal_command, two_way_command
 from ltlfleet.control.tree.sampling import TreeContext
 from ltlfleet.coordination import Conflict
 from ltlfleet.coordination.motion import safety_stop, wall_stop
 from ltlfleet.dynamics import Command
 from ltlfleet.errors import InfeasibleTaskError
-from ltlfleet.geometry import MovingDisc, Point, Pose, wrap_angle
+from ltlfleet.geometry import MovingDisc, Point, Pose
 from ltlfleet.planning import Plan, optimal_plan
 from ltlfleet.runtime.strategies import AgentContext, Observation
 from ltlfleet.runtime.strategies import local_comm_exchange as exchange
 from ltlfleet.runtime.strategies.local_comm_exchange import PERSON_HORIZON_S
 
 __all__ = [
-    "REVERSE_RAD", "conflict_regions", "drive", "guard", "people_coming", "replan", "sensed",
-    "tree_context",
+    "conflict_regions", "drive", "guard", "people_coming", "replan", "sensed", "tree_context",
 ]
-
-REVERSE_RAD = 2.0  # a goal this far off the heading is driven to backwards (see drive)
 
 
 def sensed(obs: Observation) -> tuple[MovingDisc, ...]:
@@ -88,7 +85,7 @@ def guard(ctx: AgentContext, obs: Observation, cmd: Command) -> Command:
 
 def drive(ctx: AgentContext, pose: Pose, goal: Point, progress: PlanProgress) -> Command:
     """The turn-then-go command towards ``goal``, driven backwards when the goal lies more
-    than :data:`REVERSE_RAD` off the heading.
+    than :data:`~ltlfleet.control.nominal.REVERSE_RAD` off the heading.
 
     The unicycle drives both ways; turning on the spot at ``w_max`` (0.35 rad/s) costs
     9 s a half turn, and a yield (a tree branch, a step aside for a walker) leaves the
@@ -97,9 +94,5 @@ def drive(ctx: AgentContext, pose: Pose, goal: Point, progress: PlanProgress) ->
     (``progress.previous``): there backing up would shuttle across their shared edge,
     each crossing one more "visit" a centimetre deep (comm-free found the same).
     """
-    err = wrap_angle(math.atan2(goal.y_m - pose.y_m, goal.x_m - pose.x_m) - pose.theta_rad)
-    if abs(err) <= REVERSE_RAD or progress.target == progress.previous:
-        return nominal_command(pose, goal, ctx.nominal, ctx.bounds)
-    back = nominal_command(Pose(pose.x_m, pose.y_m, wrap_angle(pose.theta_rad + math.pi)),
-                           goal, ctx.nominal, ctx.bounds)
-    return Command(-back.v_mps, back.w_radps)
+    command = nominal_command if progress.target == progress.previous else two_way_command
+    return command(pose, goal, ctx.nominal, ctx.bounds)

@@ -12,10 +12,8 @@ Every tick the robot (section III-A of the paper):
    age and passage-depth terms, ties by name; both sides compare the messages they
    exchanged, so they agree), and adds the sensed people who would meet it on its way
    (:mod:`ltlfleet.coordination.people`: they outrank every robot). With no
-   higher-priority conflict it keeps its plan.
-   Steps 1--3 (what the robot says and hears) are
-   :mod:`~ltlfleet.runtime.strategies.local_comm_exchange`; this module chooses the
-   priority data it sends (below) and what to do about the conflicts;
+   higher-priority conflict it keeps its plan. Steps 1--3 are
+   :mod:`~ltlfleet.runtime.strategies.local_comm_exchange`;
 4. otherwise it yields: the conflict regions (the regions its trajectory shares with
    higher-priority neighbours' trajectories) are O_conf, Algorithm 1
    (:func:`~ltlfleet.control.tree.sampling.grow_local_tree`) grows a tree to a leaf
@@ -25,7 +23,9 @@ Every tick the robot (section III-A of the paper):
    or, if it is infeasible, waits at the leaf until its normal plan is clear. A yield
    to people only *gives way*: the leaf is where the robot stands out of their
    predicted paths (possibly where it is), and there it lets them pass. No leaf within
-   N_max samples: it holds for ``hold_retry_s`` and retries (a ``hold`` event).
+   N_max samples: it holds for ``hold_retry_s`` and retries (a ``hold`` event). In a
+   passage with no way round it backs out to a refuge instead, committed
+   (:mod:`~ltlfleet.runtime.strategies.local_comm_retreat`).
 If the task is lost (a trap state) it stops, records one ``hold`` event, and
 broadcasts a ``hold`` trajectory of infinite potential (it never outranks anyone).
 Every command passes the safety stop and the wall stop (``local_comm_motion.guard``).
@@ -49,12 +49,14 @@ from ltlfleet.coordination import Conflict, LocalTrajectory
 from ltlfleet.coordination.motion import detour_point, upcoming_regions
 from ltlfleet.coordination.progress import remaining_plan_cost_m
 from ltlfleet.dynamics import Command
-from ltlfleet.geometry import Point, Pose
+from ltlfleet.geometry import Point
 from ltlfleet.planning import Plan
 from ltlfleet.runtime.strategies import AgentContext, Decision, Event, Observation, Outgoing
 from ltlfleet.runtime.strategies import local_comm_exchange as exchange
 from ltlfleet.runtime.strategies import local_comm_jam as jam
+from ltlfleet.runtime.strategies import local_comm_retreat as retreat
 from ltlfleet.runtime.strategies.local_comm_exchange import CHANNEL
+from ltlfleet.runtime.strategies.local_comm_memory import BranchStep, LocalCommMemory
 from ltlfleet.runtime.strategies.local_comm_motion import (
     conflict_regions,
     drive,
@@ -80,39 +82,6 @@ _LET_PASS_MIN_S = 1.0  # ... and at least this long
 
 
 @dataclass(frozen=True, slots=True)
-class BranchStep:
-    """One edge of the local branch: its start pose and constant input for tau_s."""
-
-    start: Pose
-    command: Command
-
-
-@dataclass(frozen=True, slots=True)
-class LocalCommMemory:
-    """What the strategy remembers between ticks (the agent keeps it)."""
-
-    mode: Literal["plan", "local", "hold"] = "plan"
-    seq: int = 0
-    trees: int = 0
-    last_sent: LocalTrajectory | None = None
-    branch: tuple[BranchStep, ...] = ()
-    branch_start_s: float = 0.0
-    pending: Plan | None = None
-    blocked: frozenset[int] = frozenset()
-    hold_until_s: float = -math.inf
-    waiting: bool = False
-    yielding_to: frozenset[str] = frozenset()
-    paused_s: float = 0.0
-    blocked_s: float = 0.0
-    defer_to: frozenset[str] = frozenset()
-    defer_until_s: float = -math.inf
-    waited_s: float = 0.0
-    via: Point | None = None
-    lost: bool = False  # the task was lost (a trap state) last tick: holding still
-    people_only: bool = False  # the branch yields to people only (no robot)
-
-
-@dataclass(frozen=True, slots=True)
 class LocalCommStrategy:
     """Section III-A's local-communication replanning; memory is :class:`LocalCommMemory`."""
 
@@ -133,7 +102,8 @@ class LocalCommStrategy:
             remaining_plan_cost_m(progress or obs.progress, ctx.ts)
             if obs.region is not None and not mem.lost else math.inf
         )
-        defer = tuple(sorted(mem.defer_to)) if obs.time_s < mem.defer_until_s else ()
+        defer = tuple(sorted((mem.defer_to if obs.time_s < mem.defer_until_s else frozenset())
+                             | set(retreat.committed_to(mem.retreat, obs.time_s))))
         return exchange.local_trajectory(ctx, obs, path, seq=mem.seq, mode=mode,
                                          potential_m=pot, yields_to=defer,
                                          waited_s=mem.waited_s)
@@ -161,6 +131,10 @@ class LocalCommStrategy:
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, events)
         if mem.lost:  # out of the trap again (it can only have crossed an obstacle)
             mem = replace(mem, lost=False)
+        if mem.retreat is not None and mem.retreat.route:  # walkers coming: give way instead
+            if not people_coming(ctx, obs):
+                return self._retreat(ctx, obs, mem, ())
+            mem = replace(mem, retreat=None, mode="hold", hold_until_s=obs.time_s)
         if mem.mode == "local":
             return self._follow_branch(ctx, obs, mem, received)
         if mem.mode == "hold":
@@ -193,7 +167,7 @@ class LocalCommStrategy:
                   *exchange.people_in_the_way(ctx, obs, me)]
         if higher:
             return self._yield(ctx, obs, mem, higher, events)
-        mem = replace(mem, mode="plan", yielding_to=frozenset(), waiting=False)
+        mem = replace(mem, mode="plan", yielding_to=frozenset(), waiting=False, retreat=None)
         goal = mem.via if mem.via is not None else ctx.centres[progress.target]
         want = drive(ctx, obs.pose, goal, progress)
         cmd = guard(ctx, obs, want)
@@ -245,6 +219,15 @@ class LocalCommStrategy:
                       people_only=people_only)
         if res.found and len(res.branch) == 1:  # out of the walkers' way already
             return self._stand_clear(ctx, obs, mem, tuple(evs))
+        leaf = res.branch_nodes[-1] if res.found else None
+        pending = None if leaf is None else replan(ctx, leaf.region, leaf.buchi, o_conf)
+        back = None if pending is not None else retreat.plan_retreat(ctx, obs, higher)
+        if back is not None:  # no way round from inside a passage: back out, committed
+            evs.append(Event("conflict", f"back out to {ctx.ts.names[back.route[-1]]} for "
+                             f"{back.keeper}"))
+            back = retreat.renewed(mem.retreat, back, obs.time_s)
+            return self._retreat(ctx, obs, replace(mem, retreat=back, waiting=False, branch=(),
+                                                   pending=None), tuple(evs))
         if not res.found:
             rj = res.rejected
             why = (f"buchi {rj.empty_buchi}, potential {rj.infinite_potential}, "
@@ -254,15 +237,13 @@ class LocalCommStrategy:
             mem = replace(mem, mode="hold", hold_until_s=obs.time_s + ctx.local_comm.hold_retry_s,
                           waiting=False, branch=(), pending=None)
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, tuple(evs))
-        return self._start_branch(ctx, obs, mem, res, o_conf, tuple(evs))
+        return self._start_branch(ctx, obs, mem, res, o_conf, pending, tuple(evs))
 
     def _start_branch(
         self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory, res: LocalTreeResult,
-        o_conf: frozenset[int], events: tuple[Event, ...],
+        o_conf: frozenset[int], pending: Plan | None, events: tuple[Event, ...],
     ) -> Decision[LocalCommMemory]:
         nodes = res.branch_nodes
-        leaf = nodes[-1]
-        pending = replan(ctx, leaf.region, leaf.buchi, o_conf)
         steps = tuple(BranchStep(a.pose, b.command) for a, b in itertools.pairwise(nodes))
         mem = replace(mem, mode="local", branch=steps, branch_start_s=obs.time_s,
                       pending=pending, blocked=o_conf, waiting=False, paused_s=0.0)
@@ -364,6 +345,22 @@ class LocalCommStrategy:
                 return self._finish(ctx, obs, mem, _STOP, [], "hold", None, ())
         mem = replace(mem, mode="plan", waiting=False)
         return self._follow_plan(ctx, obs, mem, received, progress, plan, ())
+
+    def _retreat(
+        self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory,
+        events: tuple[Event, ...],
+    ) -> Decision[LocalCommMemory]:
+        """Back out along the passage; in the refuge wait (committed) for it to clear."""
+        assert mem.retreat is not None
+        r, cmd = retreat.step(ctx, obs, mem.retreat)
+        if cmd is None:  # :meth:`_hold` ends the wait, :meth:`_follow_plan` the commitment
+            ev = Event("hold", "backed out of the passage: waiting for it to clear")
+            mem = replace(mem, retreat=r, mode="hold", waiting=True, hold_until_s=obs.time_s,
+                          people_only=False)
+            return self._finish(ctx, obs, mem, _STOP, [], "hold", None, (*events, ev))
+        path = [ctx.centres[i] for i in r.route]
+        mem = replace(mem, retreat=r, mode="hold", waiting=False)
+        return self._finish(ctx, obs, mem, cmd, path, "local", None, events)
 
     def _stand_clear(
         self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory,

@@ -40,13 +40,17 @@ def blockers(
     """The holding neighbours a robot stuck on its plan defers to, sorted by name.
 
     A holding robot off the route counts when it alone stops ``want``; its conflict
-    region is the region it stands in (the yield's O_conf).
+    region is the region it stands in (the yield's O_conf). A robot that lists this one
+    in ``yields_to`` never counts: it is committed to making way for it (a passage
+    retreat, :mod:`~ltlfleet.runtime.strategies.local_comm_retreat`, or its own
+    deference), and deferring back would only invert the pair while it waits.
     """
     radius = ctx.sensing_radius_m
     found = {c.other: c for c in detect_conflicts(me, received, radius)
-             if c.message.mode == "hold"}
+             if c.message.mode == "hold" and me.robot not in c.message.yields_to}
     for msg in neighbours(me, received, radius):
-        if msg.mode != "hold" or msg.robot in found or not msg.regions:
+        if (msg.mode != "hold" or msg.robot in found or not msg.regions
+                or me.robot in msg.yields_to):
             continue
         if stops_move(ctx, obs, want, msg.robot):
             found[msg.robot] = Conflict(msg.robot, frozenset(msg.regions[:1]), msg)

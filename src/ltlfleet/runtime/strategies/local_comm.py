@@ -221,7 +221,8 @@ class LocalCommStrategy:
             return self._stand_clear(ctx, obs, mem, tuple(evs))
         leaf = res.branch_nodes[-1] if res.found else None
         pending = None if leaf is None else replan(ctx, leaf.region, leaf.buchi, o_conf)
-        back = None if pending is not None else retreat.plan_retreat(ctx, obs, higher)
+        back = None if pending is not None else retreat.plan_retreat(
+            ctx, obs, higher, None if leaf is None else leaf.region)
         if back is not None:  # no way round from inside a passage: back out, committed
             evs.append(Event("conflict", f"back out to {ctx.ts.names[back.route[-1]]} for "
                              f"{back.keeper}"))

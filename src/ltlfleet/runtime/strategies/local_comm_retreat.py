@@ -70,13 +70,17 @@ def renewed(old: Retreat | None, new: Retreat, now_s: float) -> Retreat:
     return new
 
 
-def plan_retreat(ctx: AgentContext, obs: Observation, higher: list[Conflict]) -> Retreat | None:
+def plan_retreat(ctx: AgentContext, obs: Observation, higher: list[Conflict],
+                 leaf: int | None = None) -> Retreat | None:
     """The retreat from the nearest higher-priority robot, if the robot stands in a
-    passage and a refuge is reachable on its side without losing the task; else None."""
+    passage, the tree's leaf (region ``leaf``, None: no leaf) lies in a passage too, and
+    a refuge is reachable on its side without losing the task; else None (a leaf out of
+    the passage is a place to wait at, as Algorithm 1 has it)."""
     region = obs.region
     robots = [c for c in higher if c.message.potential_m != -math.inf]  # people: -inf
     cuts = cut_regions(ctx.ts)
-    if region is None or region not in cuts or not robots:
+    if region is None or region not in cuts or not robots or (leaf is not None
+                                                                and leaf not in cuts):
         return None
     here = obs.pose.point
     keeper = min(robots, key=lambda c: (Point(*c.message.position).distance_to(here), c.other))

@@ -113,3 +113,36 @@ def test_region_facts_are_kept_per_transition_system() -> None:
     assert passage_depth(walled)["R11"] == 3 and set(passage_depth(open_ts).values()) == {0}
     assert dataclasses.replace(open_ts, blocked=walled.blocked).blocked == walled.blocked
     assert cut_regions(dataclasses.replace(open_ts, blocked=walled.blocked)) == cut_regions(walled)
+
+
+def test_among_starving_robots_the_deeper_one_still_ranks_first() -> None:
+    """Eval corridor-0020 (seed 17): robot0 at a corridor's mouth, one move from its goal,
+    and robot1 in the room had both gone STARVING_S without an accepting visit; with
+    depth dropped for starving robots the aged D sent robot0 back through the whole
+    5-cell corridor, and neither robot completed a cycle in 180 s. Starving lifts a
+    robot above every depth; among starving robots depth comes first again, then the
+    aged D (so the order stays a strict total order: the law above, with ages)."""
+    from ltlfleet.coordination.priority import STARVING_S
+
+    depth = passage_depth(_corridor_ts())
+    mouth = _m("z", "R9", pot=9.0, waited=STARVING_S + 1.0)
+    inside = _m("y", "R10", pot=30.0, waited=STARVING_S)
+    room = _m("a", "R1", pot=1.0, waited=STARVING_S + 20.0)
+    assert order([room, mouth, inside], depth) == ("y", "z", "a")
+    assert outranks(room, _m("b", "R11", pot=0.0), depth)  # above every depth
+    assert outranks(_m("b", "R1", 1.0, STARVING_S), _m("a", "R1", 5.0, STARVING_S), depth)
+
+
+@given(st.lists(st.tuples(st.floats(0, 100) | st.just(math.inf), st.integers(0, 9),
+                          st.sampled_from(["R1", "R9", "R10", "R11", "R12"]),
+                          st.floats(0, 60)),
+                min_size=2, max_size=8, unique_by=lambda x: x[1]))
+def test_priority_with_ages_is_a_strict_total_order(
+        items: list[tuple[float, int, str, float]]) -> None:
+    depth = {"R1": 0, "R9": 1, "R10": 2, "R11": 3, "R12": 2}
+    msgs = [_m(f"r{k}", reg, p, w) for p, k, reg, w in items]
+    for x in msgs:
+        assert not outranks(x, x, depth)
+        for y in msgs:
+            if x is not y:
+                assert outranks(x, y, depth) != outranks(y, x, depth)

@@ -3,7 +3,8 @@
 Rule: a robot standing deeper inside a one-way passage has the higher priority
 (:mod:`ltlfleet.coordination.passage`: the robot with the shorter way out of a
 corridor yields; on the open floor the depth is 0 for all; a robot ``STARVING_S``
-without an accepting visit counts as deepest); at equal depth, a robot
+without an accepting visit ranks above every depth, and among such robots the deeper
+first); at equal depth, a robot
 with a *smaller aged key* ``D - AGING_MPS * waited_s`` has the higher priority: D is
 the remaining cost of the robot's own plan to its next accepting visit
 (:func:`ltlfleet.coordination.progress.remaining_plan_cost_m`, broadcast in
@@ -61,6 +62,9 @@ AGING_MPS = 0.5
 
 STARVING_S = 20.0
 """A robot this long without an accepting visit ranks above every passage depth."""
+STARVING_CLASS = 1.0e6
+"""Depth added for a starving robot: above every passage depth, and among starving
+robots the deeper one still first."""
 
 
 def priority_key(potential_m: float, robot: str, waited_s: float = 0.0) -> tuple[float, str]:
@@ -74,9 +78,12 @@ def key_of(
 ) -> tuple[float, float, str]:
     """The full key ``(-passage depth, aged D, name)`` of a message; smaller ranks first.
 
-    A robot whose age ``waited_s`` reached :data:`STARVING_S` gets depth ``inf``: depth
-    must not beat ageing for good (a cycle that never leaves a corridor would starve a
-    robot waiting outside it).
+    A robot whose age ``waited_s`` reached :data:`STARVING_S` gets :data:`STARVING_CLASS`
+    added to its depth: depth must not beat ageing for good (a cycle that never leaves a
+    corridor would starve a robot waiting outside it), but among starving robots the
+    deeper one still comes first (eval corridor-0020 of seed 17: with depth dropped for
+    starving robots, a robot at a corridor's mouth was sent back through the whole
+    corridor by one in the room, and neither completed a cycle).
 
     ``depth`` maps region names to their passage depth
     (:func:`ltlfleet.coordination.passage.passage_depth`), read at the sender's region
@@ -87,7 +94,7 @@ def key_of(
     d = 0 if depth is None or not math.isfinite(aged) or not msg.regions else depth.get(
         msg.regions[0], 0)
     starving = math.isfinite(aged) and msg.waited_s >= STARVING_S
-    return (-math.inf if starving else -float(d), aged, name)
+    return (-float(d) - (STARVING_CLASS if starving else 0.0), aged, name)
 
 
 def outranks(

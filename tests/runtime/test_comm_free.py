@@ -181,7 +181,7 @@ def test_a_robot_being_passed_is_held_longer_at_its_last_position() -> None:
     from ltlfleet.runtime.strategies import SensedDisc
     from ltlfleet.runtime.strategies.comm_free_problem import extrapolate, track_discs
 
-    other = SensedDisc("robot", "r", Point(1.0, 0.0), -0.02, 0.0, 0.2)  # standing
+    other = SensedDisc("robot", "r", Point(1.0, 0.0), -0.3, 0.0, 0.2)
 
     class Obs:  # the fields track_discs reads
         def __init__(self, t: float) -> None:
@@ -195,29 +195,6 @@ def test_a_robot_being_passed_is_held_longer_at_its_last_position() -> None:
     assert track_discs(seen, Obs(6.5), 1.5, passing=frozenset({"r"}),  # type: ignore[arg-type]
                        pass_hold_s=6.0) == ()
     assert extrapolate(other, 0.0, 3.0, 0.0).position == Point(1.0, 0.0)
-
-
-def test_a_robot_lost_while_driving_is_not_held_where_it_was_seen() -> None:
-    """A robot being passed that was driving when lost is extrapolated for hold_s like
-    any lost disc, not kept at its last position for pass_hold_s (a ghost at the rim)."""
-    from ltlfleet.geometry import Point, Pose
-    from ltlfleet.runtime.strategies import SensedDisc
-    from ltlfleet.runtime.strategies.comm_free_problem import assumed, track_discs
-
-    driving = SensedDisc("robot", "r", Point(0.85, 0.0), 0.3, 0.0, 0.2)  # driving away
-
-    class Obs:  # the fields track_discs reads
-        def __init__(self, t: float) -> None:
-            self.time_s, self.people, self.robots = t, (), ()
-            self.pose = Pose(0.0, 0.0, 0.0)
-
-    seen, passing = ((driving, 0.0),), frozenset({"r"})
-    kw = {"passing": passing, "pass_hold_s": 6.0, "sensing_radius_m": 0.8}
-    assert track_discs(seen, Obs(1.0), 1.5, **kw) == seen  # type: ignore[arg-type]
-    assert track_discs(seen, Obs(3.0), 1.5, **kw) == ()  # type: ignore[arg-type]
-    assert assumed(driving, 0.0, 1.0, passing).position == Point(1.15, 0.0)
-    coming = SensedDisc("robot", "r", Point(0.85, 0.0), -0.3, 0.0, 0.2)  # would be sensed
-    assert track_discs(((coming, 0.0),), Obs(0.5), 1.5, **kw) == ()  # type: ignore[arg-type]
 
 
 def test_a_robot_velocity_that_flips_every_tick_averages_out_a_steady_one_is_followed() -> None:

@@ -67,8 +67,8 @@ from ltlfleet.runtime.strategies.comm_free_problem import (
     DISC_TIERS,
     MAX_STATIC,
     MAX_TRAPS,
-    assumed,
     discs_in_the_way,
+    extrapolate,
     max_planes,
     mpc_problem_for,
     static_shapes,
@@ -204,8 +204,11 @@ class CommFreeStrategy:
             activations += 1
             names = ", ".join(d.name for d in obs.robots + obs.people)
             events.append(Event("mpc_activation", f"#{activations}: sensed {names}"))
-        # A standing robot being passed is kept where it was last seen; others move on.
-        discs = tuple(assumed(d, seen, obs.time_s, memory.passing) for d, seen in tracked)
+        # A disc being passed is kept where it was last seen; others move on for hold_s.
+        discs = tuple(
+            extrapolate(d, seen, obs.time_s, 0.0 if d.name in memory.passing else math.inf)
+            for d, seen in tracked
+        )
         passing = discs_in_the_way(ctx, obs.pose, target, discs)
         solver = self.solver_for(len(discs))
         lay = solver.layout

@@ -25,10 +25,8 @@ __all__ = [
     "DISC_TIERS",
     "MAX_STATIC",
     "MAX_TRAPS",
-    "assumed",
     "discs_in_the_way",
     "extrapolate",
-    "held_in_place",
     "max_planes",
     "mpc_problem_for",
     "passing_rule",
@@ -170,38 +168,16 @@ def track_discs(
     kept = tuple(
         (d, seen) for d, seen in previous
         if d.name not in names and (obs.time_s - seen <= hold_s
-                                    or (held_in_place(d, passing)
-                                        and obs.time_s - seen <= pass_hold_s))
+                                    or (d.name in passing and obs.time_s - seen <= pass_hold_s))
     )
     if sensing_radius_m is not None:
         here, inner = obs.pose.point, sensing_radius_m - FALSIFY_MARGIN_M
         kept = tuple(
             (d, seen) for d, seen in kept
-            if assumed(d, seen, obs.time_s, passing).position.distance_to(here) > inner
+            if extrapolate(d, seen, obs.time_s, 0.0 if d.name in passing else math.inf)
+            .position.distance_to(here) > inner
         )
     return tuple((d, obs.time_s) for d in now) + kept
-
-
-STANDING_MPS = 0.05
-"""A lost robot slower than this (its averaged velocity) was standing when lost."""
-
-
-def held_in_place(d: SensedDisc, passing: frozenset[str]) -> bool:
-    """Whether lost disc ``d`` is kept where it was last seen, for ``pass_hold_s``: a
-    robot being passed (``passing``) that stood when it was lost. A robot that was
-    driving is not there any more: it is extrapolated at its velocity for ``hold_s``
-    like any other lost disc. Held in place, a robot lost while driving on (or away)
-    was a ghost for 6 s at the rim of the sensing disc, and the MPC backed off from
-    it or circled it (seed-13 ``grid-0012`` robot1: 54 of its 68 s of MPC with nothing
-    sensed were such ghosts, most of them of robots lost at 0.1-0.35 m/s)."""
-    return d.name in passing and math.hypot(d.vx_mps, d.vy_mps) < STANDING_MPS
-
-
-def assumed(d: SensedDisc, seen_s: float, now_s: float, passing: frozenset[str]
-            ) -> SensedDisc:
-    """Where a disc lost at ``seen_s`` is assumed at ``now_s``: where it was last seen if
-    :func:`held_in_place`, else extrapolated at its last velocity."""
-    return extrapolate(d, seen_s, now_s, 0.0 if held_in_place(d, passing) else math.inf)
 
 
 

@@ -74,7 +74,6 @@ from ltlfleet.runtime.strategies.comm_free_problem import (
     static_shapes,
     track_discs,
 )
-from ltlfleet.runtime.strategies.comm_free_replan import steady_plan
 from ltlfleet.runtime.strategies.comm_free_standoff import (
     Standoff,
     meet,
@@ -157,9 +156,6 @@ class CommFreeStrategy:
         elif memory.standoff.retreating:
             memory = replace(memory, standoff=memory.standoff.cleared(obs.time_s))
         base = self.nominal.decide(ctx, obs, memory.nominal)
-        if base.plan is not None and obs.progress.deviated and obs.region is not None:
-            base = replace(base, plan=steady_plan(ctx, obs.pose, obs.region, obs.buchi,
-                                                  base.plan, obs.progress.target))
         progress = obs.progress
         if base.plan is not None and obs.region is not None:
             progress = start_progress(base.plan, obs.region)

@@ -27,6 +27,7 @@ from dataclasses import dataclass, replace
 
 from ltlfleet.control.nominal import two_way_command
 from ltlfleet.coordination import Conflict
+from ltlfleet.coordination.motion import detour_point
 from ltlfleet.coordination.standoff import cut_regions, my_side, off_its_line, refuge_route
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Point
@@ -41,6 +42,7 @@ RETREAT_BASE_S = 20.0
 RETREAT_PER_MOVE_S = 6.0
 """Time allowed per move of the refuge route (1 m cells at 0.5 m/s, reversing allowed)."""
 _REACHED_M = 0.15  # in the refuge: this near its centre (out of the passage's mouth)
+_VIA_MARGIN_M = 0.03  # the clearance margin local_comm's plan follower asks of a line
 
 
 @dataclass(frozen=True, slots=True)
@@ -108,8 +110,11 @@ def _keeps_task(ctx: AgentContext, buchi: frozenset[int], route: tuple[int, ...]
 
 def step(ctx: AgentContext, obs: Observation, r: Retreat) -> tuple[Retreat, Command | None]:
     """The guarded command towards the next region of the route (centre to centre,
-    driven backwards where the goal lies behind), or None: in the refuge, or the
-    commitment ran out on the way (then ``until_s`` is past)."""
+    driven backwards where the goal lies behind; by the detour point of
+    :func:`~ltlfleet.coordination.motion.detour_point` where the straight line would
+    graze a wall: in seed-17 corridor-0032 robot0 stood 25 s at a
+    room's corner, its wall stop cancelling every move to the refuge's centre), or
+    None: in the refuge, or the commitment ran out on the way (``until_s`` is past)."""
     route = r.route
     while len(route) > 1 and obs.region == route[0]:
         route = route[1:]
@@ -120,5 +125,8 @@ def step(ctx: AgentContext, obs: Observation, r: Retreat) -> tuple[Retreat, Comm
     r = replace(r, route=route)
     if not route or obs.time_s >= r.until_s:
         return replace(r, route=()), None
-    want = two_way_command(obs.pose, ctx.centres[route[0]], ctx.nominal, ctx.bounds)
+    goal = ctx.centres[route[0]]  # round a corner by the plan follower's detour point
+    via = detour_point(ctx.workspace, obs.pose.point, obs.region, route[0], goal,
+                       footprint_m=ctx.footprint_radius_m, margin_m=_VIA_MARGIN_M)
+    want = two_way_command(obs.pose, goal if via is None else via, ctx.nominal, ctx.bounds)
     return r, guard(ctx, obs, want)

@@ -371,3 +371,14 @@ def test_a_stalled_giver_gives_way_to_a_robot_that_has_left_its_sensing_disc() -
         d = strategy.decide(ctx, obs, CommFreeMemory(standoff=s))
         gave = d.memory.standoff.retreating or any(e.kind == "conflict" for e in d.events)
         assert gave == (i == giver), (i, giver, d.events)
+    # not to a robot last sensed driving away from it: that one is followed
+    ctx, strategy = prep.contexts[giver], prep.strategies[giver]
+    obs = replace(_obs(prep, giver, STALL_S + 1.0, _disc(prep, 1 - giver)), robots=())
+    m = meets[giver].meetings[0]
+    assert m.last is not None
+    away = 0.3 if m.last.position.x_m > obs.pose.x_m else -0.3
+    leaving = replace(m, last=replace(m.last, vx_mps=away))
+    s = replace(meets[giver], meetings=(leaving,), target=obs.progress.target,
+                best_m=obs.pose.point.distance_to(ctx.centres[obs.progress.target]), since_s=0.0)
+    d = strategy.decide(ctx, obs, CommFreeMemory(standoff=s))
+    assert not d.memory.standoff.retreating and not d.events

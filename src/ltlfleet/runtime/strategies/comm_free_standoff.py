@@ -153,11 +153,13 @@ def out_of_sight(s: Standoff, obs: Observation) -> tuple[SensedDisc, ...]:
     tracked, the giver drove back in under the nominal controller and acted on its
     verdict only at the next contact (eval ``corridor-0015`` of seed 13: the meeting's
     verdict at 18.0 s, the giver stalled from 21 s, its retreat began at 27.1 s, while
-    the keeper stood waiting). :func:`resolve` judges the giver on these too."""
+    the keeper stood waiting). :func:`resolve` judges the giver on these too; not on
+    a robot last sensed moving away from where this one stands (a leader is followed)."""
     here, sensed = obs.pose.point, {d.name for d in obs.robots}
     return tuple(m.last for m in s.meetings
                  if m.last is not None and m.other not in sensed and m.gives(obs.time_s)
-                 and m.last.position.distance_to(here) <= RANGE_M)
+                 and m.last.position.distance_to(here) <= RANGE_M
+                 and not _making_way(here, m.last))
 
 
 def _nearest_robot(obs: Observation, held: tuple[SensedDisc, ...] = ()) -> SensedDisc | None:

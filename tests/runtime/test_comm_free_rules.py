@@ -25,7 +25,8 @@ from ltlfleet.runtime.strategies.comm_free_standoff import (
     resolve,
 )
 
-# Two rooms joined by a one-cell corridor R10-R12 (the rows above and below it blocked).
+# Two rooms joined by a one-cell corridor R10-R12 (the rows above and below it blocked);
+# head-on: a's plan heads right (to R14 first), b's left (to R9), through each other.
 CORRIDOR = """
 name: standoff-unit
 workspace:
@@ -37,7 +38,7 @@ robots:
     task: "[]<> R14 && []<> R8"
   - name: b
     start: {x_m: 4.3, y_m: 1.5, theta_rad: 3.14159}
-    task: "[]<> R8 && []<> R14"
+    task: "[]<> R8 && []<> R9"
 strategy: comm-free
 seed: 0
 """
@@ -382,3 +383,25 @@ def test_a_stalled_giver_gives_way_to_a_robot_that_has_left_its_sensing_disc() -
                 best_m=obs.pose.point.distance_to(ctx.centres[obs.progress.target]), since_s=0.0)
     d = strategy.decide(ctx, obs, CommFreeMemory(standoff=s))
     assert not d.memory.standoff.retreating and not d.events
+
+
+def test_a_giver_with_the_other_robot_behind_it_goes_on_instead_of_backing_past_it() -> None:
+    # Backing off does not let by a robot that is behind: the giver would drive back
+    # past it into a refuge of the room both are leaving (eval corridor-0000 of seed
+    # 13: robot1, one cell into the corridor, backed off via robot0's cell and lost
+    # 15 s). A giver whose other robot is behind it on its way goes on.
+    prep = _prepared(CORRIDOR)
+    cuts = cut_regions(prep.contexts[0].ts)
+    meets = [_met(prep, i, 0.0) for i in (0, 1)]
+    giver = [m.meetings[0].gives(STALL_S) for m in meets].index(True)
+    ctx = prep.contexts[giver]
+    obs = _obs(prep, giver, STALL_S, _disc(prep, 1 - giver))
+    goal, here = ctx.centres[obs.progress.target], obs.pose.point
+    ux, uy = goal.x_m - here.x_m, goal.y_m - here.y_m
+    n = math.hypot(ux, uy)
+    s = replace(meets[giver], target=obs.progress.target, best_m=n, since_s=0.0)
+    for sign, gives in ((1.0, True), (-1.0, False)):  # ahead of it, behind it
+        at = Point(here.x_m + sign * 0.7 * ux / n, here.y_m + sign * 0.7 * uy / n)
+        other = SensedDisc("robot", prep.scenario.robots[1 - giver].name, at, 0.0, 0.0, 0.2)
+        v = resolve(ctx, replace(obs, robots=(other,)), s, cuts)
+        assert _gave_way(v) == gives, (sign, v.events)

@@ -68,6 +68,7 @@ from ltlfleet.runtime.strategies.comm_free_meeting import (
     parked_in_the_way,
     update_meetings,
 )
+from ltlfleet.runtime.strategies.comm_free_problem import discs_in_the_way
 
 __all__ = ["KEEP_LIMIT", "MEET_GAP_S", "PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Meeting",
            "Standoff", "Verdict", "clear_s", "meet", "out_of_sight", "resolve", "retreat_target",
@@ -215,6 +216,8 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
         if not m.forced:
             return Verdict(fresh.with_meeting(m))
     fresh = fresh.with_meeting(replace(m, chance=True, dist_m=dist))
+    if not parked and leads(ctx, obs, other):  # it goes on: the other robot follows
+        return Verdict(fresh)
     who = f"standoff with {other.name}" + (f" (kept its way {KEEP_LIMIT} times)" if keeps
                                             else " (parked in its way)" if parked
                                             else "" if stalled else " (it stands blocked)")
@@ -231,6 +234,21 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     refuge = route[-1] if route else obs.region
     return Verdict(replace(fresh, retreat=route, refuge=refuge, other=other.name,
                            wait_until_s=math.inf), None, (ev,))
+
+
+def leads(ctx: AgentContext, obs: Observation, other: SensedDisc) -> bool:
+    """Whether the other robot is behind this one on its way: not in the way to the
+    centre of its next region (the passing rule's test) and farther from that centre.
+
+    Then backing off does not let the other robot by -- it is not in front of it --,
+    and a robot backing into a refuge behind it drives back past it: in eval
+    ``corridor-0000`` of seed 13 robot1, one cell into the corridor, backed off via
+    R8 (where robot0 stood, both heading into the corridor) into a side cell of the
+    room and lost 15 s; twice more in that run. Going on gets it out of the way."""
+    target = obs.progress.target
+    goal = ctx.centres[target]
+    behind = other.position.distance_to(goal) > obs.pose.point.distance_to(goal)
+    return behind and not discs_in_the_way(ctx, obs.pose, target, (other,))
 
 
 def _room_to_pass(ctx: AgentContext, here: Point, other: SensedDisc) -> bool:

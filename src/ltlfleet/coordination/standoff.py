@@ -12,7 +12,9 @@ word:
   other regions, so the other robot can pass (:func:`refuge_route`); the way there only
   enters regions whose centre is nearer to the robot than to the other one (it backs
   off, never squeezes past), and of equally near refuges it takes the one farthest
-  from the other robot's line of travel (:func:`off_its_line`: out of its way);
+  from the other robot's line of travel (:func:`off_its_line`: out of its way); where
+  there is none within :data:`TURN_SPAN_MOVES` more moves than the nearest non-cut
+  region beside ``o``, that region serves (a 2 x 3 room at a corridor's end);
 * the robot with the *shorter* way to its refuge gives way; equal lengths: the robot
   whose name is larger (:func:`gives_way`). Both compute both lengths from the same
   sensed positions, so exactly one of them gives way. Every other :data:`TURN_S` of

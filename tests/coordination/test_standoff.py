@@ -95,9 +95,7 @@ def test_exactly_one_robot_gives_way_and_refuges_are_safe_to_stand_in(seed: int)
         if route:
             assert b not in route
             assert route[-1] not in cuts
-            if route[-1] in {int(j) for j in ts.neighbours(b)}:  # beside b: no refuge
-                apart = refuge_route(ts, a, b, cuts, my_side(centres, pa, pb), beside=False)
-                assert apart is None or len(apart) > len(route) + TURN_SPAN_MOVES
+            assert route[-1] not in {int(j) for j in ts.neighbours(b)}
             for x, y in itertools.pairwise((a, *route)):
                 assert y in {int(j) for j in ts.neighbours(x)}
                 assert centres[y].distance_to(pa) < centres[y].distance_to(pb)
@@ -118,28 +116,6 @@ def test_one_cell_corridor_refuge_is_beside_the_mouth() -> None:
     # the robot deeper in the corridor has the longer way back: the other one gives way
     assert gives_way(ts, cuts, centres, ("b", ts.index_of("R13"), centres[ts.index_of("R13")]),
                      ("a", ts.index_of("R11"), centres[ts.index_of("R11")]))
-
-
-def test_a_robot_at_a_rooms_mouth_steps_into_the_room_not_back_through_the_corridor() -> None:
-    # Every cell of the 2 x 3 room is next to R8 (8-connectivity): the robot at the
-    # mouth R9 had no refuge short of the far room, five cells back (eval corridor-0017
-    # of seed 13), and the robot in R8 none at all, so the one at the mouth always went.
-    ws = grid_workspace(3, 7, 1.0, obstacle_cells=["R3", "R4", "R5", "R17", "R18", "R19"])
-    ts = transition_system(ws, connectivity=8)
-    cuts = cut_regions(ts)
-    centres = [r.centre for r in ws.regions]
-    me, other = ts.index_of("R9"), ts.index_of("R8")
-    side = my_side(centres, centres[me], centres[other])
-    far = refuge_route(ts, me, other, cuts, side, beside=False)
-    assert far is not None and [ts.names[r] for r in far][-2:] == ["R13", "R6"]
-    route = refuge_route(ts, me, other, cuts, side)
-    assert route is not None and len(route) == 1 and route[0] not in cuts
-    back = refuge_route(ts, other, me, cuts, my_side(centres, centres[other], centres[me]))
-    assert back is not None and len(back) == 1  # equal ways: the names and turns decide
-    a = ("a", me, centres[me])
-    b = ("b", other, centres[other])
-    assert gives_way(ts, cuts, centres, b, a) and not gives_way(ts, cuts, centres, a, b)
-    assert gives_way(ts, cuts, centres, a, b, turn=1)
 
 
 def _rooms() -> Workspace:

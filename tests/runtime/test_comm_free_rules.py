@@ -25,8 +25,7 @@ from ltlfleet.runtime.strategies.comm_free_standoff import (
     resolve,
 )
 
-# Two rooms joined by a one-cell corridor R10-R12 (the rows above and below it blocked);
-# head-on: a's plan heads right (to R14 first), b's left (to R9), through each other.
+# Two rooms joined by a one-cell corridor R10-R12 (the rows above and below it blocked).
 CORRIDOR = """
 name: standoff-unit
 workspace:
@@ -38,7 +37,7 @@ robots:
     task: "[]<> R14 && []<> R8"
   - name: b
     start: {x_m: 4.3, y_m: 1.5, theta_rad: 3.14159}
-    task: "[]<> R8 && []<> R9"
+    task: "[]<> R8 && []<> R14"
 strategy: comm-free
 seed: 0
 """
@@ -317,91 +316,3 @@ def test_the_two_sides_of_a_meeting_give_way_complementarily_at_every_turn() -> 
                 meets.append(m)
             for t in start + np.array([0.0, 10.0, TURN_S - 0.1, TURN_S + 0.1, 95.0, 130.0]):
                 assert meets[0].gives(float(t)) != meets[1].gives(float(t))
-
-
-def test_a_robot_in_its_refuge_waits_for_a_robot_out_of_sight_for_clear_s() -> None:
-    # With a 0.8 m sensing radius the robot waited for is out of sight from a refuge one
-    # cell away; the wait ended on the tick the refuge was reached and the two met again
-    # at the corridor's mouth (eval corridor-0015 of seed 13). Out of sight is not out
-    # of the way: the wait lasts clear_s after the arrival or the last sighting.
-    from types import SimpleNamespace
-
-    from ltlfleet.runtime.strategies.comm_free_standoff import clear_s, retreat_target
-
-    prep = _prepared(CORRIDOR)
-    ctx = prep.contexts[0]
-    wait = clear_s(ctx)
-    assert 4.0 < wait < 5.0  # 1.6 m at 0.35 m/s
-    seen = SensedDisc("robot", "b", Point(2.5, 0.9), 0.0, 0.0, 0.2)  # 1.1 m away
-    m = Meeting("b", 0.0, 9.0, True, True, last=seen)
-    s = Standoff(since_s=5.0, refuge=1, other="b", wait_until_s=math.inf, meetings=(m,))
-
-    def at(t: float, robots: tuple[SensedDisc, ...] = ()) -> SimpleNamespace:
-        return SimpleNamespace(time_s=t, region=1, robots=robots, pose=Pose(1.5, 0.5, 0.0))
-
-    s1, to = retreat_target(ctx, at(10.0), s)  # type: ignore[arg-type]
-    assert to == 1  # arrived, the other out of sight: it waits (before: it left at once)
-    s2, to = retreat_target(ctx, at(10.0 + wait - 0.1), s1)  # type: ignore[arg-type]
-    assert to == 1
-    _, to = retreat_target(ctx, at(10.0 + wait + 0.1), s2)  # type: ignore[arg-type]
-    assert to is None  # it could have driven RANGE_M away meanwhile
-    _, to = retreat_target(ctx, at(10.5, (seen,)), s1, lambda _d: False)  # type: ignore[arg-type]
-    assert to is None  # sensed out of its way: no need to wait
-    _, to = retreat_target(ctx, at(10.5, (seen,)), s1, lambda _d: True)  # type: ignore[arg-type]
-    assert to == 1
-
-
-def test_a_stalled_giver_gives_way_to_a_robot_that_has_left_its_sensing_disc() -> None:
-    # Both MPCs back out of each other's 0.8 m disc a tick or two after a head-on
-    # meeting; the giver then drove back in under the nominal controller and acted on
-    # the meeting's verdict only at the next contact (corridor-0015 of seed 13: 6 s
-    # later, the keeper waiting). Now the stalled giver judges on the robot as last
-    # sensed; the keeper does not (it waits where it is).
-    from ltlfleet.runtime.strategies.comm_free import CommFreeMemory
-
-    prep = _prepared(CORRIDOR)
-    meets = [_met(prep, i, 0.0) for i in (0, 1)]
-    giver = [m.meetings[0].gives(STALL_S + 1.0) for m in meets].index(True)
-    for i in (giver, 1 - giver):
-        ctx, strategy = prep.contexts[i], prep.strategies[i]
-        t = STALL_S + 1.0
-        obs = replace(_obs(prep, i, t, _disc(prep, 1 - i)), robots=())  # out of sight
-        target = ctx.centres[obs.progress.target]
-        s = replace(meets[i], target=obs.progress.target,
-                    best_m=obs.pose.point.distance_to(target), since_s=0.0)  # stalled
-        d = strategy.decide(ctx, obs, CommFreeMemory(standoff=s))
-        gave = d.memory.standoff.retreating or any(e.kind == "conflict" for e in d.events)
-        assert gave == (i == giver), (i, giver, d.events)
-    # not to a robot last sensed driving away from it: that one is followed
-    ctx, strategy = prep.contexts[giver], prep.strategies[giver]
-    obs = replace(_obs(prep, giver, STALL_S + 1.0, _disc(prep, 1 - giver)), robots=())
-    m = meets[giver].meetings[0]
-    assert m.last is not None
-    away = 0.3 if m.last.position.x_m > obs.pose.x_m else -0.3
-    leaving = replace(m, last=replace(m.last, vx_mps=away))
-    s = replace(meets[giver], meetings=(leaving,), target=obs.progress.target,
-                best_m=obs.pose.point.distance_to(ctx.centres[obs.progress.target]), since_s=0.0)
-    d = strategy.decide(ctx, obs, CommFreeMemory(standoff=s))
-    assert not d.memory.standoff.retreating and not d.events
-
-
-def test_a_giver_with_the_other_robot_behind_it_goes_on_instead_of_backing_past_it() -> None:
-    # Backing off does not let by a robot that is behind: the giver would drive back
-    # past it into a refuge of the room both are leaving (eval corridor-0000 of seed
-    # 13: robot1, one cell into the corridor, backed off via robot0's cell and lost
-    # 15 s). A giver whose other robot is behind it on its way goes on.
-    prep = _prepared(CORRIDOR)
-    cuts = cut_regions(prep.contexts[0].ts)
-    meets = [_met(prep, i, 0.0) for i in (0, 1)]
-    giver = [m.meetings[0].gives(STALL_S) for m in meets].index(True)
-    ctx = prep.contexts[giver]
-    obs = _obs(prep, giver, STALL_S, _disc(prep, 1 - giver))
-    goal, here = ctx.centres[obs.progress.target], obs.pose.point
-    ux, uy = goal.x_m - here.x_m, goal.y_m - here.y_m
-    n = math.hypot(ux, uy)
-    s = replace(meets[giver], target=obs.progress.target, best_m=n, since_s=0.0)
-    for sign, gives in ((1.0, True), (-1.0, False)):  # ahead of it, behind it
-        at = Point(here.x_m + sign * 0.7 * ux / n, here.y_m + sign * 0.7 * uy / n)
-        other = SensedDisc("robot", prep.scenario.robots[1 - giver].name, at, 0.0, 0.0, 0.2)
-        v = resolve(ctx, replace(obs, robots=(other,)), s, cuts)
-        assert _gave_way(v) == gives, (sign, v.events)

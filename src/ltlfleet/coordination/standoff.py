@@ -12,9 +12,7 @@ word:
   other regions, so the other robot can pass (:func:`refuge_route`); the way there only
   enters regions whose centre is nearer to the robot than to the other one (it backs
   off, never squeezes past), and of equally near refuges it takes the one farthest
-  from the other robot's line of travel (:func:`off_its_line`: out of its way); where
-  there is none within :data:`TURN_SPAN_MOVES` more moves than the nearest non-cut
-  region beside ``o``, that region serves (a 2 x 3 room at a corridor's end);
+  from the other robot's line of travel (:func:`off_its_line`: out of its way);
 * the robot with the *shorter* way to its refuge gives way; equal lengths: the robot
   whose name is larger (:func:`gives_way`). Both compute both lengths from the same
   sensed positions, so exactly one of them gives way. Every other :data:`TURN_S` of
@@ -112,7 +110,7 @@ def _cut_vertices(ts: TransitionSystem) -> frozenset[int]:
 def refuge_route(
     ts: TransitionSystem, here: int, other: int, cuts: frozenset[int],
     allowed: Callable[[int, int], bool] = lambda _a, _b: True,
-    score: Callable[[int], float] = lambda _r: 0.0, *, beside: bool = True,
+    score: Callable[[int], float] = lambda _r: 0.0,
 ) -> tuple[int, ...] | None:
     """The regions from ``here`` (excluded) to the nearest refuge facing a robot in
     ``other``; () when ``here`` is one, None when there is none.
@@ -121,43 +119,27 @@ def refuge_route(
     ``cuts`` and not a neighbour of ``other``. ``allowed(a, b)`` may veto the move
     a -> b (e.g. it would enter a trap region of the robot's Büchi set). Of the refuges
     equally near, the one of highest ``score`` wins (ties: the first found).
-    With ``beside``, a region next to ``other`` that is not a cut region either (and
-    not ``here``) serves when no refuge is found within :data:`TURN_SPAN_MOVES` moves
-    more than the nearest such region: in a 2 x 3 room every cell is next to a robot
-    standing in it (8-connectivity), and a robot at the room's corridor mouth backed
-    off through the whole corridor (eval ``corridor-0017`` of seed 13: five cells,
-    and it missed its cycle; seed-9 ``corridor-0004``: eight) where stepping into
-    the next cell of the room lets the other one by.
     """
     near_other = {int(j) for j in ts.neighbours(other)} | {other}
     prev: dict[int, int] = {here: here}
-    layer, depth = [here], 0
-    side: tuple[int, int] | None = None  # the nearest region beside other, its depth
-
-    def way(v: int) -> tuple[int, ...]:
-        route: list[int] = []
-        while v != here:
-            route.append(v)
-            v = prev[v]
-        return tuple(reversed(route))
-
+    layer = [here]
     while layer:
         found = [v for v in layer if v not in cuts and v not in near_other]
         if found:
-            return way(max(found, key=score))  # max keeps the first of equal scores
-        beside_it = [v for v in layer if v not in cuts and v != other and v != here]
-        if beside and side is None and beside_it:
-            side = (max(beside_it, key=score), depth)
-        if side is not None and depth >= side[1] + TURN_SPAN_MOVES:
-            return way(side[0])
+            v = max(found, key=score)  # max keeps the first of equal scores
+            route: list[int] = []
+            while v != here:
+                route.append(v)
+                v = prev[v]
+            return tuple(reversed(route))
         nxt: list[int] = []
         for v in layer:
             for w in (int(j) for j in ts.neighbours(v)):
                 if w not in prev and w != other and ts.is_free(w) and allowed(v, w):
                     prev[w] = v
                     nxt.append(w)
-        layer, depth = nxt, depth + 1
-    return way(side[0]) if side is not None else None
+        layer = nxt
+    return None
 
 
 def off_its_line(centres: Sequence[Point], me: Point, other: Point, vx_mps: float,

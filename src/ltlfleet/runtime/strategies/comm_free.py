@@ -77,7 +77,6 @@ from ltlfleet.runtime.strategies.comm_free_problem import (
 from ltlfleet.runtime.strategies.comm_free_standoff import (
     Standoff,
     meet,
-    out_of_sight,
     resolve,
     retreat_target,
     update_stall,
@@ -164,12 +163,6 @@ class CommFreeStrategy:
         standoff = update_stall(memory.standoff, target, obs.pose.point, ctx.centres[target],
                                 obs.time_s)  # runs on in nominal mode: backing off and
         if not tracked:  # coming back at the edge of the sensing disc is no progress
-            gave = resolve(ctx, obs, standoff, cut_regions(ctx.ts), out_of_sight(standoff, obs))
-            standoff = gave.standoff
-            if gave.plan is not None or standoff.retreating:  # it gives way out of sight
-                mem = replace(memory, nominal=base.memory, standoff=standoff)
-                return Decision(Command(), mem, gave.plan or base.plan,
-                                (*base.events, *gave.events))
             back = memory.backing_to if memory.backing_to == target else None
             mem = replace(memory, active=False, warm=None, last=None, nominal=base.memory,
                           tracked=(), passing=frozenset(), standoff=standoff, backing_to=back)
@@ -178,7 +171,7 @@ class CommFreeStrategy:
             safe = self._guard(ctx, obs, cmd)
             if safe.v_mps == 0.0 and cmd.v_mps != 0.0:  # the straight line is barred:
                 safe = self._guard(ctx, obs, base.command)  # via the region's centre
-            return Decision(safe, mem, base.plan, (*base.events, *gave.events))
+            return Decision(safe, mem, base.plan, base.events)
         held = tuple(d for d, seen in tracked if seen < obs.time_s)
         verdict = resolve(ctx, obs, standoff, cut_regions(ctx.ts), held)
         plan, events = base.plan, [*base.events, *verdict.events]

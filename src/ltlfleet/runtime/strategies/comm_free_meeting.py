@@ -46,7 +46,6 @@ class Meeting:
     # at the first tick of the meeting)
     still_s: float = math.inf  # since when the other has stood still near this robot,
     anchor: Point | None = None  # and where this robot stood then
-    last: SensedDisc | None = None  # the other robot as last sensed (at seen_s)
 
     def gives(self, now_s: float) -> bool:
         """Whether this robot gives way now: the verdict of the meeting's first tick,
@@ -66,7 +65,7 @@ def new_meeting(ctx: AgentContext, obs: Observation, other: SensedDisc,
     them = (other.name, o, other.position)
     even, odd = (gives_way(ctx.ts, cuts, ctx.centres, me, them, turn) for turn in (0, 1))
     dist = obs.pose.point.distance_to(other.position)
-    return Meeting(other.name, obs.time_s, obs.time_s, even, odd, dist_m=dist, last=other)
+    return Meeting(other.name, obs.time_s, obs.time_s, even, odd, dist_m=dist)
 
 
 def _seen(m: Meeting, d: SensedDisc, obs: Observation) -> Meeting:
@@ -76,10 +75,10 @@ def _seen(m: Meeting, d: SensedDisc, obs: Observation) -> Meeting:
     still = (math.hypot(d.vx_mps, d.vy_mps) < STILL_MPS
              and d.position.distance_to(here) <= RANGE_M)
     if not still:
-        return replace(m, seen_s=now, still_s=math.inf, anchor=None, last=d)
+        return replace(m, seen_s=now, still_s=math.inf, anchor=None)
     if m.anchor is None or m.anchor.distance_to(here) > HOVER_M:
-        return replace(m, seen_s=now, still_s=now, anchor=here, last=d)
-    return replace(m, seen_s=now, last=d)
+        return replace(m, seen_s=now, still_s=now, anchor=here)
+    return replace(m, seen_s=now)
 
 
 def blocked_by(meetings: tuple[Meeting, ...], obs: Observation, parked: bool = False

@@ -68,11 +68,9 @@ from ltlfleet.runtime.strategies.comm_free_meeting import (
     parked_in_the_way,
     update_meetings,
 )
-from ltlfleet.runtime.strategies.comm_free_problem import discs_in_the_way
 
 __all__ = ["KEEP_LIMIT", "MEET_GAP_S", "PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Meeting",
-           "Standoff", "Verdict", "clear_s", "meet", "out_of_sight", "resolve", "retreat_target",
-           "update_stall"]
+           "Standoff", "Verdict", "meet", "resolve", "retreat_target", "update_stall"]
 
 STALL_S = 3.0
 """Seconds without progress towards the target that make a robot stalled."""
@@ -82,8 +80,6 @@ AWAY_MPS = 0.05
 """A robot moving away from this one this fast is already making way."""
 WAIT_S = 20.0
 """The longest wait in a refuge before replanning anyway."""
-DEFAULT_V_MPS = 0.35
-"""The speed :func:`clear_s` assumes without a context (the paper's Rosies)."""
 BACKED_M = 0.1
 """A robot this much farther away than at the last judgement (or the meeting's first
 tick) has made way meanwhile: the judgement does not count towards :data:`KEEP_LIMIT`."""
@@ -145,24 +141,6 @@ def meet(s: Standoff, ctx: AgentContext, obs: Observation, cuts: frozenset[int])
     return s if new == s.meetings else replace(s, meetings=new)
 
 
-def out_of_sight(s: Standoff, obs: Observation) -> tuple[SensedDisc, ...]:
-    """The robots this one gives way to in a meeting under way that it does not sense
-    now, as last sensed, if that was within :data:`RANGE_M` of where it stands.
-
-    With a 0.8 m sensing radius two MPCs meeting head-on back out of each other's disc
-    within a tick or two of the meeting's first one; judged only while the other is
-    tracked, the giver drove back in under the nominal controller and acted on its
-    verdict only at the next contact (eval ``corridor-0015`` of seed 13: the meeting's
-    verdict at 18.0 s, the giver stalled from 21 s, its retreat began at 27.1 s, while
-    the keeper stood waiting). :func:`resolve` judges the giver on these too; not on
-    a robot last sensed moving away from where this one stands (a leader is followed)."""
-    here, sensed = obs.pose.point, {d.name for d in obs.robots}
-    return tuple(m.last for m in s.meetings
-                 if m.last is not None and m.other not in sensed and m.gives(obs.time_s)
-                 and m.last.position.distance_to(here) <= RANGE_M
-                 and not _making_way(here, m.last))
-
-
 def _nearest_robot(obs: Observation, held: tuple[SensedDisc, ...] = ()) -> SensedDisc | None:
     here = obs.pose.point
     sensed = {d.name for d in obs.robots}
@@ -216,8 +194,6 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
         if not m.forced:
             return Verdict(fresh.with_meeting(m))
     fresh = fresh.with_meeting(replace(m, chance=True, dist_m=dist))
-    if not parked and leads(ctx, obs, other):  # it goes on: the other robot follows
-        return Verdict(fresh)
     who = f"standoff with {other.name}" + (f" (kept its way {KEEP_LIMIT} times)" if keeps
                                             else " (parked in its way)" if parked
                                             else "" if stalled else " (it stands blocked)")
@@ -234,21 +210,6 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     refuge = route[-1] if route else obs.region
     return Verdict(replace(fresh, retreat=route, refuge=refuge, other=other.name,
                            wait_until_s=math.inf), None, (ev,))
-
-
-def leads(ctx: AgentContext, obs: Observation, other: SensedDisc) -> bool:
-    """Whether the other robot is behind this one on its way: not in the way to the
-    centre of its next region (the passing rule's test) and farther from that centre.
-
-    Then backing off does not let the other robot by -- it is not in front of it --,
-    and a robot backing into a refuge behind it drives back past it: in eval
-    ``corridor-0000`` of seed 13 robot1, one cell into the corridor, backed off via
-    R8 (where robot0 stood, both heading into the corridor) into a side cell of the
-    room and lost 15 s; twice more in that run. Going on gets it out of the way."""
-    target = obs.progress.target
-    goal = ctx.centres[target]
-    behind = other.position.distance_to(goal) > obs.pose.point.distance_to(goal)
-    return behind and not discs_in_the_way(ctx, obs.pose, target, (other,))
 
 
 def _room_to_pass(ctx: AgentContext, here: Point, other: SensedDisc) -> bool:
@@ -340,34 +301,9 @@ def retreat_target(
         return s, route[0]
     if s.wait_until_s == math.inf:
         s = replace(s, wait_until_s=obs.time_s + WAIT_S)
-    if obs.time_s < s.wait_until_s and _still_in_the_way(ctx, obs, s, in_the_way):
+    here = obs.pose.point
+    near = [d for d in obs.robots if d.name == s.other
+            and d.position.distance_to(here) <= RANGE_M and in_the_way(d)]
+    if near and obs.time_s < s.wait_until_s:
         return s, s.refuge
     return s.cleared(obs.time_s), None
-
-
-def _still_in_the_way(ctx: AgentContext | None, obs: Observation, s: Standoff,
-                      in_the_way: Callable[[SensedDisc], bool]) -> bool:
-    """Whether the robot waited for may still be in the way of the robot in its refuge.
-
-    Sensed: when it is within :data:`RANGE_M` and ``in_the_way``. Not sensed: for
-    :func:`clear_s` after the later of the arrival in the refuge and the last sighting
-    (the meeting's ``seen_s``) -- out of the sensing disc (0.8 m) is not out of the
-    way, and a robot that stops waiting as soon as it loses sight drives straight back
-    into the meeting (eval ``corridor-0015`` of seed 13: the refuge was left on the tick
-    it was reached, both robots met again at the corridor's mouth and their MPCs drove
-    each other back into the rooms, 34 s and again 32 s)."""
-    here = obs.pose.point
-    seen = [d for d in obs.robots if d.name == s.other]
-    if seen:
-        return any(d.position.distance_to(here) <= RANGE_M and in_the_way(d) for d in seen)
-    m = s.meeting(s.other)
-    arrived = s.wait_until_s - WAIT_S
-    last = max(arrived, m.seen_s if m is not None else -math.inf)
-    return obs.time_s - last < clear_s(ctx)
-
-
-def clear_s(ctx: AgentContext | None) -> float:
-    """How long a robot not sensed is waited for: the time it needs at full speed to
-    put :data:`RANGE_M` between itself and where it was (4.6 s at 0.35 m/s)."""
-    v = ctx.bounds.v_max_mps if ctx is not None else DEFAULT_V_MPS
-    return RANGE_M / v

@@ -11,8 +11,9 @@ from ltlfleet.coordination.standoff import TURN_S, gives_way
 from ltlfleet.geometry import Point
 from ltlfleet.runtime.strategies import AgentContext, Observation, SensedDisc
 
-__all__ = ["BLOCK_S", "HOVER_M", "KEEP_LIMIT", "MEET_GAP_S", "RANGE_M", "STILL_MPS", "Meeting",
-           "blocked_by", "done_here", "new_meeting", "parked_in_the_way", "update_meetings"]
+__all__ = ["BLOCK_S", "HOVER_M", "KEEP_LIMIT", "MEET_GAP_S", "RANGE_M", "SENSED_STILL_MPS",
+           "Meeting", "blocked_by", "done_here", "new_meeting", "parked_in_the_way",
+           "update_meetings"]
 
 RANGE_M = 1.6
 """Only a robot this close (centre to centre) can be the other side of a standoff."""
@@ -21,7 +22,7 @@ KEEP_LIMIT = 3
 make way, after which it gives way itself (the other has no way out)."""
 MEET_GAP_S = 10.0
 """A meeting ends when the two robots have not sensed each other for this long."""
-STILL_MPS = 0.05
+SENSED_STILL_MPS = 0.05
 """A sensed robot slower than this stands still."""
 BLOCK_S = 6.0
 """A robot that has stood still this long within :data:`RANGE_M` of this one, while this
@@ -72,7 +73,7 @@ def _seen(m: Meeting, d: SensedDisc, obs: Observation) -> Meeting:
     """Meeting ``m`` with its robot sensed as ``d`` now: the clock of how long it has
     stood still beside this robot, which stays at one spot, runs on or restarts."""
     here, now = obs.pose.point, obs.time_s
-    still = (math.hypot(d.vx_mps, d.vy_mps) < STILL_MPS
+    still = (math.hypot(d.vx_mps, d.vy_mps) < SENSED_STILL_MPS
              and d.position.distance_to(here) <= RANGE_M)
     if not still:
         return replace(m, seen_s=now, still_s=math.inf, anchor=None)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from ltlfleet.dynamics import Command, UnicycleParams, saturate, step_unicycle
@@ -90,6 +90,7 @@ def test_saturation_keeps_inputs_in_bounds(cmd: Command) -> None:
 
 @settings(max_examples=40, deadline=None)
 @given(poses, commands, st.floats(0.01, 1.0))
+@example(Pose(0.0, 0.0, 1.0), Command(1.0, 1e-5), 1.0)  # the arc's difference of sines: +3e-12 m
 def test_step_never_moves_faster_than_the_bounds_allow(pose: Pose, cmd: Command, dt: float) -> None:
     b = UnicycleParams(0.35, 0.35)
     nxt = step_unicycle(pose, cmd, dt_s=dt, params=b)

@@ -91,22 +91,18 @@ def step_unicycle(pose: Pose, cmd: Command, *, dt_s: float, params: UnicyclePara
     """Advance a pose by dt_s under the (saturated) constant command, exactly.
 
     For w != 0 the robot moves on a circular arc of radius v / w; for w == 0 on a line.
-    Near w == 0 the arc formula is replaced by its series so that the result stays exact
-    to rounding.
+    Both are one formula: the chord of the arc, of length ``v dt sinc(w dt / 2)``, in
+    the direction of the mean heading. It stays exact to rounding for every w (the
+    difference of sines of the textbook form loses digits as w dt -> 0: a step with
+    w dt = 1e-5 came out 3e-12 m longer than v dt, which the speed bound forbids).
     """
     u = saturate(cmd, params)
     theta0 = pose.theta_rad
     dtheta = u.w_radps * dt_s
-    if abs(dtheta) < 1e-6:
-        # sinc-like series: (sin(th0+d)-sin(th0))/w = dt*(cos(th0+d/2)*sinc(d/2))
-        half = dtheta / 2.0
-        factor = u.v_mps * dt_s * (1.0 - half * half / 6.0)
-        dx = factor * math.cos(theta0 + half)
-        dy = factor * math.sin(theta0 + half)
-    else:
-        radius = u.v_mps / u.w_radps
-        dx = radius * (math.sin(theta0 + dtheta) - math.sin(theta0))
-        dy = -radius * (math.cos(theta0 + dtheta) - math.cos(theta0))
+    half = dtheta / 2.0
+    chord = u.v_mps * dt_s * (math.sin(half) / half if half != 0.0 else 1.0)
+    dx = chord * math.cos(theta0 + half)
+    dy = chord * math.sin(theta0 + half)
     return Pose(pose.x_m + dx, pose.y_m + dy, wrap_angle(theta0 + dtheta))
 
 

@@ -154,6 +154,15 @@ class Task:
             hit = self._remember(key, compute_trap_regions(self, buchi))
         return hit  # type: ignore[no-any-return]
 
+    def keeps_task(self, buchi: frozenset[int], route: tuple[int, ...]) -> bool:
+        """Whether entering the regions of ``route`` in turn, from Büchi set ``buchi``,
+        never leaves a Büchi set from which no accepting run remains."""
+        for region in route:
+            buchi = self.advance(buchi, region)
+            if not self.potential(region, buchi) < float("inf"):
+                return False
+        return True
+
     def is_trap(self, region: int, buchi: frozenset[int]) -> bool:
         """Whether entering ``region`` from Büchi set ``buchi`` loses the task."""
         return self.potential(region, self.advance(buchi, region)) == float("inf")

@@ -269,12 +269,7 @@ def _safe_route(ctx: AgentContext, obs: Observation, o: int, other: SensedDisc,
                          score)
     if not route:
         return route
-    buchi = obs.buchi
-    for r in route:
-        buchi = ctx.task.advance(buchi, r)
-        if not ctx.task.potential(r, buchi) < math.inf:
-            return None
-    return route
+    return route if ctx.task.keeps_task(obs.buchi, route) else None
 
 
 def retreat_target(

@@ -94,18 +94,9 @@ def plan_retreat(ctx: AgentContext, obs: Observation, higher: list[Conflict],
         ctx.ts, region, ctx.workspace.index_of(keeper.message.regions[0]), cuts,
         lambda a, b: b not in traps and side(a, b), off_its_line(ctx.centres, here, at, *vel),
     )
-    if not route or not _keeps_task(ctx, obs.buchi, route):
+    if not route or not ctx.task.keeps_task(obs.buchi, route):
         return None
     return Retreat(keeper.other, route, obs.time_s + commitment_s(len(route)))
-
-
-def _keeps_task(ctx: AgentContext, buchi: frozenset[int], route: tuple[int, ...]) -> bool:
-    """Whether every region of ``route``, entered in turn, leaves the task satisfiable."""
-    for r in route:
-        buchi = ctx.task.advance(buchi, r)
-        if math.isinf(ctx.task.potential(r, buchi)):
-            return False
-    return True
 
 
 def step(ctx: AgentContext, obs: Observation, r: Retreat) -> tuple[Retreat, Command | None]:

@@ -61,6 +61,7 @@ from ltlfleet.control.tree.checks import (
     regions_entered,
     safe_motion,
 )
+from ltlfleet.control.tree.give_way import CANDIDATES, EXTRA_SAMPLES, resume_cost_s
 from ltlfleet.control.tree.steering import SteerParams, end_pose, steer
 from ltlfleet.dynamics import Command, UnicycleParams
 from ltlfleet.geometry import Box, MovingDisc, Point, Pose, Shape
@@ -91,6 +92,7 @@ class TreeContext:
     give_way: tuple[MovingDisc, ...] = ()  # people to step out of the way of (see line 8)
     give_way_reach_m: float = 0.0  # ... kept between their path and the robot's centre
     give_way_horizon_s: float = 0.0  # ... over this much of their predicted path
+    give_way_goal: Point | None = None  # choose the clear node nearest to going on (give_way)
 
 
 @dataclass(frozen=True, slots=True)
@@ -266,6 +268,9 @@ def grow_local_tree(
     if ctx.give_way and _is_leaf(ctx, nodes[0], r_sense, start):  # already out of the way
         return LocalTreeResult(tuple(nodes), 0, 0)
     draws = rng.random((prm.max_samples, 3))
+    choose = bool(ctx.give_way) and ctx.give_way_goal is not None  # best of several clear
+    clear: list[int] = []  # ... the clear nodes so far, the first found at sample ``first``
+    first = prm.max_samples
     counts = {"empty_buchi": 0, "infinite_potential": 0, "outside": 0, "obstacle": 0, "unsafe": 0}
     for k in range(prm.max_samples):
         u_r, u_phi, u_th = draws[k]
@@ -307,8 +312,29 @@ def grow_local_tree(
         )
         xs[m], ys[m] = sol.pose.x_m, sol.pose.y_m
         if _is_leaf(ctx, nodes[m], r_sense, start):
-            return LocalTreeResult(tuple(nodes), m, k + 1, RejectCounts(**counts))
+            if not choose:
+                return LocalTreeResult(tuple(nodes), m, k + 1, RejectCounts(**counts))
+            clear.append(m)
+            first = min(first, k)
+        if clear and (len(clear) >= CANDIDATES or k >= first + EXTRA_SAMPLES):
+            return _best_clear(ctx, nodes, clear, k + 1, RejectCounts(**counts))
+    if clear:
+        return _best_clear(ctx, nodes, clear, prm.max_samples, RejectCounts(**counts))
     return LocalTreeResult(tuple(nodes), None, prm.max_samples, RejectCounts(**counts))
+
+
+def _best_clear(
+    ctx: TreeContext, nodes: list[TreeNode], clear: list[int], samples: int,
+    rejected: RejectCounts,
+) -> LocalTreeResult:
+    """The give-way leaf: of the clear nodes, the one from which the robot is back on its
+    way soonest (:func:`~ltlfleet.control.tree.give_way.resume_cost_s`; ties: the first)."""
+    goal = ctx.give_way_goal
+    assert goal is not None
+    v, w = ctx.unicycle.v_max_mps, ctx.unicycle.w_max_radps
+    best = min(clear, key=lambda i: resume_cost_s(nodes[i].pose, nodes[i].time_s, goal,
+                                                  v_max_mps=v, w_max_radps=w))
+    return LocalTreeResult(tuple(nodes), best, samples, rejected)
 
 
 def _is_leaf(ctx: TreeContext, node: TreeNode, r_sense: float, start: Pose) -> bool:

@@ -65,6 +65,7 @@ from ltlfleet.runtime.strategies.local_comm_motion import (
     replan,
     tree_context,
 )
+from ltlfleet.runtime.strategies.local_comm_wait import turn_while_waiting
 from ltlfleet.runtime.strategies.nominal import lost_event, task_lost
 from ltlfleet.sim.events import TREE_NO_LEAF
 from ltlfleet.transport import codec
@@ -183,10 +184,8 @@ class LocalCommStrategy:
     ) -> Decision[LocalCommMemory]:
         """Held by the safety stop too long: yield to the stuck robots in its way (a
         conflict, or off the route but stopping ``want``: ``local_comm_jam.blockers``).
-
-        Only robots broadcasting ``hold`` count: a robot following a local branch is
-        already making way, and deferring to it would just make both back off.
-        """
+        Only robots broadcasting ``hold`` count: one following a local branch is already
+        making way, and deferring to it would just make both back off."""
         conflicts = jam.blockers(ctx, obs, me, received, want)
         if not conflicts:  # they are making way (or it is a person): keep waiting
             return self._finish(ctx, obs, mem, _STOP, [], "plan", None, events)
@@ -383,6 +382,8 @@ class LocalCommStrategy:
         path: list[Point], mode: Literal["plan", "local", "hold"], plan: Plan | None,
         events: tuple[Event, ...],
     ) -> Decision[LocalCommMemory]:
+        if mode == "hold" and mem.waiting and mem.people_only and cmd == _STOP:
+            cmd = turn_while_waiting(ctx, obs)  # letting walkers pass: face the way on
         fresh = None if plan is None or obs.region is None else start_progress(plan, obs.region)
         msg = self._trajectory(ctx, obs, path, mem, mode, fresh)
         # age: time since the last accepting state (V_P = 0), whatever the robot did

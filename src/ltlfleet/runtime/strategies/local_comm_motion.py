@@ -43,13 +43,16 @@ def tree_context(
 ) -> TreeContext:
     """Algorithm 1's inputs; with ``people`` (a yield to people only) the tree gives way:
     its leaf is where the robot stands out of their predicted paths (control.tree), and
-    their regions do not confine it (safeMotion keeps it from the people themselves)."""
+    their regions do not confine it (safeMotion keeps it from the people themselves).
+    Of the clear places it takes the one from which it reaches its plan's next region
+    centre soonest (``control.tree.give_way``)."""
     names = {c.other for c in people}
     give_way = tuple(d.disc for d in obs.people if d.name in names)
+    goal = ctx.centres[obs.progress.target] if give_way else None
     return TreeContext(
         ctx.workspace, ctx.task, ctx.bounds, ctx.local_comm, ctx.sensing_radius_m,
         ctx.footprint_radius_m, frozenset() if give_way else o_conf, sensed(obs), give_way,
-        exchange.person_reach_m(ctx), PERSON_HORIZON_S,
+        exchange.person_reach_m(ctx), PERSON_HORIZON_S, goal,
     )
 
 

@@ -29,7 +29,9 @@ an accepted node leaves the sensing disc ``B(p_i, R_i)``; that node is the leaf
    or, when the tree *gives way* to people (``TreeContext.give_way``: the conflict is
    with people only), at the first accepted node -- the root included -- where the
    robot, standing, is out of every such person's predicted path
-   (:func:`~ltlfleet.control.tree.checks.clear_of_paths`).
+   (:func:`~ltlfleet.control.tree.checks.clear_of_paths`); with a goal
+   (``TreeContext.give_way_goal``) at the clear node of a few from which the robot
+   reaches the goal soonest (:mod:`ltlfleet.control.tree.give_way`).
 
 Giving way to people is a deviation from the listing, on purpose: a person does not
 take part in the exchange, so leaving B(p_i, R_i) and the conflict regions (which, with
@@ -292,20 +294,10 @@ def grow_local_tree(
         if edge.reason:
             counts[edge.reason] += 1
             continue
-        a, b = near.pose.point, sol.pose.point
-        v, w = abs(sol.command.v_mps), abs(sol.command.w_radps)
-        bulge = arc_sagitta(v * prm.tau_s, w * prm.tau_s)
-        # hard shapes: the arc itself (chord less sagitta) keeps the footprint clear;
-        # soft ones (O_conf): the chord keeps footprint + sagitta, or the clearance it has
-        if not (
-            is_obstacles_free(a, b, hard, ctx.footprint_m, bulge_m=bulge)
-            and is_obstacles_free(a, b, soft, ctx.footprint_m + bulge)
-        ):
-            counts["obstacle"] += 1
-            continue
         t_end = near.time_s + prm.tau_s
-        if not safe_motion(a, b, t_end, ctx.sensed, ctx.footprint_m + bulge, prm.safe_radius_m):
-            counts["unsafe"] += 1
+        why = _motion_rejection(ctx, near.pose, sol.pose, sol.command, t_end, hard, soft)
+        if why:
+            counts[why] += 1
             continue
         nodes.append(
             TreeNode(sol.pose, near_idx, sol.command, edge.region, edge.buchi, edge.entered, t_end)
@@ -321,6 +313,29 @@ def grow_local_tree(
     if clear:
         return _best_clear(ctx, nodes, clear, prm.max_samples, RejectCounts(**counts))
     return LocalTreeResult(tuple(nodes), None, prm.max_samples, RejectCounts(**counts))
+
+
+def _motion_rejection(
+    ctx: TreeContext, start: Pose, end: Pose, cmd: Command, t_end: float,
+    hard: list[Shape], soft: list[Shape],
+) -> str:
+    """Lines 6-7 for one edge: "obstacle", "unsafe", or "" (accepted).
+
+    Hard shapes: the arc itself (chord less sagitta) keeps the footprint clear; soft ones
+    (O_conf): the chord keeps footprint + sagitta, or the clearance it already has.
+    """
+    a, b = start.point, end.point
+    tau = ctx.params.tau_s
+    bulge = arc_sagitta(abs(cmd.v_mps) * tau, abs(cmd.w_radps) * tau)
+    if not (
+        is_obstacles_free(a, b, hard, ctx.footprint_m, bulge_m=bulge)
+        and is_obstacles_free(a, b, soft, ctx.footprint_m + bulge)
+    ):
+        return "obstacle"
+    if not safe_motion(a, b, t_end, ctx.sensed, ctx.footprint_m + bulge,
+                       ctx.params.safe_radius_m):
+        return "unsafe"
+    return ""
 
 
 def _best_clear(

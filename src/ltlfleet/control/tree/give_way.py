@@ -5,8 +5,9 @@ to stop at the *first* accepted node that stands clear of their predicted paths.
 tree samples its disc uniformly, so that node lay in any direction: often behind the
 robot or a metre to the side, two to four edges deep. After the walkers had passed the
 robot drove back, turned towards its route again (0.35 rad/s) and often entered a side
-cell off its plan on the way (a deviation and a replan). In the seed-17 crowd misses
-give-way branches took 16% of the robots' time (377 s of 2343 s over 13 robots).
+cell off its plan on the way (a deviation and a replan). Replayed, five seed-17 crowd
+scenarios with misses spent 16% of their robots' time on give-way branches (377 s of
+2344 s, 18 robots) and 3% waiting for the walkers.
 
 With a *goal* (the point the robot drives to next on its plan), the tree keeps
 sampling a little after the first clear node and stops at the clear node of least

@@ -71,6 +71,7 @@ from ltlfleet.runtime.strategies.comm_free_problem import (
     extrapolate,
     max_planes,
     mpc_problem_for,
+    standing,
     static_shapes,
     track_discs,
 )
@@ -200,9 +201,10 @@ class CommFreeStrategy:
             activations += 1
             names = ", ".join(d.name for d in obs.robots + obs.people)
             events.append(Event("mpc_activation", f"#{activations}: sensed {names}"))
-        # A disc being passed is kept where it was last seen; others move on for hold_s.
+        # A lost disc being passed stands where it was last seen; others move on.
         discs = tuple(
-            extrapolate(d, seen, obs.time_s, 0.0 if d.name in memory.passing else math.inf)
+            standing(d) if d.name in memory.passing and seen < obs.time_s
+            else extrapolate(d, seen, obs.time_s)
             for d, seen in tracked
         )
         passing = discs_in_the_way(ctx, obs.pose, target, discs)

@@ -70,12 +70,14 @@ from ltlfleet.runtime.strategies.comm_free_meeting import (
 )
 
 __all__ = ["KEEP_LIMIT", "MEET_GAP_S", "PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Meeting",
-           "Standoff", "Verdict", "meet", "resolve", "retreat_target", "update_stall"]
+           "RECENT_S", "Standoff", "Verdict", "meet", "resolve", "retreat_target", "update_stall"]
 
 STALL_S = 3.0
 """Seconds without progress towards the target that make a robot stalled."""
 PROGRESS_M = 0.05
 """Progress: the distance to the target's centre fell by this much."""
+RECENT_S = 10.0
+"""A target left this recently keeps its best distance (:func:`update_stall`)."""
 AWAY_MPS = 0.05
 """A robot moving away from this one this fast is already making way."""
 WAIT_S = 20.0
@@ -98,6 +100,8 @@ class Standoff:
     wait_until_s: float = -math.inf
     step_s: float = -math.inf  # when the last region of the retreat route was entered
     meetings: tuple[Meeting, ...] = ()  # the meetings under way, one per other robot
+    recent: tuple[tuple[int, float, float], ...] = ()  # (target, best_m, left_s) of the
+    # targets left within RECENT_S: coming back to one is progress only if closer
 
     @property
     def retreating(self) -> bool:
@@ -128,11 +132,29 @@ class Verdict:
 
 
 def update_stall(s: Standoff, target: int, here: Point, goal: Point, now_s: float) -> Standoff:
-    """The stall clock after this tick (restarts on a new target or on progress)."""
+    """The stall clock after this tick: it restarts on progress, or on a new target that
+    is not one of the targets left less than :data:`RECENT_S` ago.
+
+    A robot pushed back across the boundary of the region it had just entered heads for
+    that region again (its target flips back), and once in, for the next one: two
+    comm-free robots nose to nose in a one-cell corridor swap targets every few
+    seconds, and a clock restarted at every switch never ran out (seed-17 corridor-0045:
+    robot0 flipped between R11 and R12 from 17 s to 31 s without being stalled, while
+    robot1, which was, kept its way three times and then gave way too). A target
+    returned to is measured against its best distance before.
+    """
     dist = here.distance_to(goal)
-    if s.target != target or dist < s.best_m - PROGRESS_M:
-        return replace(s, target=target, best_m=dist, since_s=now_s)
-    return s
+    if s.target == target:
+        return replace(s, best_m=dist, since_s=now_s) if dist < s.best_m - PROGRESS_M else s
+    recent = tuple(r for r in s.recent if r[0] not in (target, s.target)
+                   and now_s - r[2] <= RECENT_S)
+    if s.target is not None:
+        recent = (*recent, (s.target, s.best_m, now_s))
+    before = next((r[1] for r in s.recent if r[0] == target and now_s - r[2] <= RECENT_S),
+                  math.inf)
+    if dist >= before - PROGRESS_M:  # back to a target it was as close to before
+        return replace(s, target=target, best_m=before, recent=recent)
+    return replace(s, target=target, best_m=dist, since_s=now_s, recent=recent)
 
 
 def meet(s: Standoff, ctx: AgentContext, obs: Observation, cuts: frozenset[int]) -> Standoff:

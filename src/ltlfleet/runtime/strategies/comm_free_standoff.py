@@ -50,6 +50,7 @@ from ltlfleet.control.nominal import start_progress
 from ltlfleet.coordination.standoff import (
     my_side,
     off_its_line,
+    off_the_line,
     refuge_route,
     room_to_pass,
 )
@@ -62,6 +63,7 @@ from ltlfleet.runtime.strategies.comm_free_meeting import (
     MEET_GAP_S,
     RANGE_M,
     Meeting,
+    beside_clearance_m,
     blocked_by,
     done_here,
     new_meeting,
@@ -287,8 +289,9 @@ def _safe_route(ctx: AgentContext, obs: Observation, o: int, other: SensedDisc,
     here = obs.pose.point
     side = my_side(ctx.centres, here, other.position)
     score = off_its_line(ctx.centres, here, other.position, other.vx_mps, other.vy_mps)
+    beside = off_the_line(ctx.centres, here, other.position, beside_clearance_m(ctx, other))
     route = refuge_route(ctx.ts, region, o, cuts, lambda a, b: b not in traps and side(a, b),
-                         score)
+                         score, beside)
     if not route:
         return route
     return route if ctx.task.keeps_task(obs.buchi, route) else None

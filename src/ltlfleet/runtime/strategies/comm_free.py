@@ -78,6 +78,7 @@ from ltlfleet.runtime.strategies.comm_free_problem import (
 from ltlfleet.runtime.strategies.comm_free_standoff import (
     Standoff,
     meet,
+    no_way_past,
     resolve,
     retreat_target,
     update_stall,
@@ -183,7 +184,8 @@ class CommFreeStrategy:
         if verdict.standoff.retreating:
             _, refuge = retreat_target(ctx, obs, verdict.standoff)
             target = refuge if refuge is not None else target
-        elif _let_pass(ctx, obs, tracked, target):  # a person crossing ahead: wait, aimed
+        elif (_let_pass(ctx, obs, tracked, target)  # a person crossing ahead, or a robot
+              or no_way_past(ctx, obs, target) is not None):  # with no way past: wait, aimed
             goal = ctx.centres[target]
             turn = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds).w_radps
             mem = replace(mem, active=False, warm=None, last=None, tracked=tracked)

@@ -58,6 +58,7 @@ from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import Point
 from ltlfleet.planning import Plan, optimal_plan
 from ltlfleet.runtime.strategies import AgentContext, Event, Observation, SensedDisc
+from ltlfleet.runtime.strategies.comm_free_problem import discs_in_the_way
 from ltlfleet.runtime.strategies.comm_free_meeting import (
     KEEP_LIMIT,
     MEET_GAP_S,
@@ -72,7 +73,7 @@ from ltlfleet.runtime.strategies.comm_free_meeting import (
 )
 
 __all__ = ["KEEP_LIMIT", "MEET_GAP_S", "PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Meeting",
-           "RECENT_S", "Standoff", "Verdict", "meet", "resolve", "retreat_target", "update_stall"]
+           "RECENT_S", "Standoff", "Verdict", "meet", "no_way_past", "resolve", "retreat_target", "update_stall"]
 
 STALL_S = 3.0
 """Seconds without progress towards the target that make a robot stalled."""
@@ -234,6 +235,22 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     refuge = route[-1] if route else obs.region
     return Verdict(replace(fresh, retreat=route, refuge=refuge, other=other.name,
                            wait_until_s=math.inf), None, (ev,))
+
+
+def no_way_past(ctx: AgentContext, obs: Observation, target: int) -> SensedDisc | None:
+    """A sensed robot in the way to region ``target`` that is not making way, with no
+    room to pass it (:func:`_room_to_pass`): the robot then stands and lets this rule
+    decide, rather than let the MPC try again and again.
+
+    With a robot in a one-cell corridor before it, the MPC backs off 0.2 m and arcs
+    forward to squeeze past along the wall; re-solved every tick, the robot lunged
+    back and forth at 0.8 m from the other one (which did the same), and each lunge
+    forward was progress to the stall clock (seed-17 corridor-0045: 14 s of it before
+    either robot was judged, and both gave way in the end)."""
+    here = obs.pose.point
+    ahead = discs_in_the_way(ctx, obs.pose, target, obs.robots)
+    return next((d for d in obs.robots if d.name in ahead and not _making_way(here, d)
+                 and not _room_to_pass(ctx, here, d)), None)
 
 
 def _room_to_pass(ctx: AgentContext, here: Point, other: SensedDisc) -> bool:

@@ -316,3 +316,40 @@ def test_the_two_sides_of_a_meeting_give_way_complementarily_at_every_turn() -> 
                 meets.append(m)
             for t in start + np.array([0.0, 10.0, TURN_S - 0.1, TURN_S + 0.1, 95.0, 130.0]):
                 assert meets[0].gives(float(t)) != meets[1].gives(float(t))
+
+
+def test_a_robot_in_the_way_with_no_room_to_pass_is_waited_for_not_lunged_at() -> None:
+    # seed-17 corridor-0045: in a one-cell corridor the MPC backed off and arced forward
+    # along the wall, again every tick; the stall clock saw each lunge as progress.
+    from ltlfleet.runtime.strategies.comm_free import CommFreeMemory
+    from ltlfleet.runtime.strategies.comm_free_standoff import no_way_past
+
+    for text, waits in ((CORRIDOR, True), (OPEN, False)):
+        prep = _prepared(text)
+        ctx, strategy = prep.contexts[0], prep.strategies[0]
+        coming = SensedDisc("robot", "b", Point(4.25, 1.5), -0.1, 0.0, 0.15)
+        obs = _obs(prep, 0, 10.0, coming, Pose(3.5, 1.5, 0.0))
+        assert (no_way_past(ctx, obs, obs.progress.target) is not None) == waits
+        cmd = strategy.decide(ctx, obs, CommFreeMemory()).command
+        assert (cmd.v_mps == 0.0) == waits  # in the open the MPC passes it on the right
+        leaving = replace(coming, vx_mps=0.2)  # driving on ahead: followed, not waited for
+        assert no_way_past(ctx, replace(obs, robots=(leaving,)), obs.progress.target) is None
+
+
+def test_the_stall_clock_runs_on_when_the_target_flips_back_without_getting_closer() -> None:
+    from ltlfleet.runtime.strategies.comm_free_standoff import RECENT_S, update_stall
+
+    a, b, c = 1, 2, 3
+    s = update_stall(Standoff(), a, Point(0.0, 0.0), Point(1.0, 0.0), 0.0)
+    s = update_stall(s, a, Point(0.45, 0.0), Point(1.0, 0.0), 0.5)
+    s = update_stall(s, b, Point(0.5, 0.0), Point(2.0, 0.0), 1.0)  # entered a: a new target
+    assert s.since_s == 1.0
+    s = update_stall(s, a, Point(0.4, 0.0), Point(1.0, 0.0), 2.0)  # pushed back out of a:
+    s = update_stall(s, b, Point(0.5, 0.0), Point(2.0, 0.0), 3.0)  # no closer to either
+    assert s.since_s == 1.0 and s.target == b
+    s = update_stall(s, a, Point(0.8, 0.0), Point(1.0, 0.0), 4.0)  # closer to a than before
+    assert s.since_s == 4.0
+    s = update_stall(s, c, Point(0.8, 0.0), Point(3.0, 0.0), 5.0)
+    assert s.since_s == 5.0  # a target not headed for lately
+    later = 5.0 + RECENT_S + 0.1
+    assert update_stall(s, a, Point(0.8, 0.0), Point(1.0, 0.0), later).since_s == later

@@ -174,8 +174,7 @@ class CommFreeStrategy:
             if safe.v_mps == 0.0 and cmd.v_mps != 0.0:  # the straight line is barred:
                 safe = self._guard(ctx, obs, base.command)  # via the region's centre
             return Decision(safe, mem, base.plan, base.events)
-        held = tuple(d if d.name not in memory.passing else standing(d)
-                     for d, seen in tracked if seen < obs.time_s)
+        held = tuple(d for d, seen in tracked if seen < obs.time_s)
         verdict = resolve(ctx, obs, standoff, cut_regions(ctx.ts), held)
         plan, events = base.plan, [*base.events, *verdict.events]
         if verdict.plan is not None and obs.region is not None:
@@ -186,7 +185,7 @@ class CommFreeStrategy:
             _, refuge = retreat_target(ctx, obs, verdict.standoff)
             target = refuge if refuge is not None else target
         elif (_let_pass(ctx, obs, tracked, target)  # a person crossing ahead, or a robot
-              or no_way_past(ctx, obs, target, held) is not None):  # no way past: wait, aimed
+              or no_way_past(ctx, obs, target) is not None):  # with no way past: wait, aimed
             goal = ctx.centres[target]
             turn = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds).w_radps
             mem = replace(mem, active=False, warm=None, last=None, tracked=tracked)

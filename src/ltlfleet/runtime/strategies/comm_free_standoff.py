@@ -237,12 +237,10 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
                            wait_until_s=math.inf), None, (ev,))
 
 
-def no_way_past(ctx: AgentContext, obs: Observation, target: int,
-                held: tuple[SensedDisc, ...] = ()) -> SensedDisc | None:
-    """A robot in the way to region ``target`` (sensed, or ``held``: lost a moment ago
-    and still tracked) that is not making way, with no room to pass it
-    (:func:`_room_to_pass`): the robot then stands and lets this rule decide, rather
-    than let the MPC try again and again.
+def no_way_past(ctx: AgentContext, obs: Observation, target: int) -> SensedDisc | None:
+    """A sensed robot in the way to region ``target`` that is not making way, with no
+    room to pass it (:func:`_room_to_pass`): the robot then stands and lets this rule
+    decide, rather than let the MPC try again and again.
 
     With a robot in a one-cell corridor before it, the MPC backs off 0.2 m and arcs
     forward to squeeze past along the wall; re-solved every tick, the robot lunged
@@ -250,9 +248,8 @@ def no_way_past(ctx: AgentContext, obs: Observation, target: int,
     forward was progress to the stall clock (seed-17 corridor-0045: 14 s of it before
     either robot was judged, and both gave way in the end)."""
     here = obs.pose.point
-    robots = obs.robots + tuple(d for d in held if d.kind == "robot")
-    ahead = discs_in_the_way(ctx, obs.pose, target, robots)
-    return next((d for d in robots if d.name in ahead and not _making_way(here, d)
+    ahead = discs_in_the_way(ctx, obs.pose, target, obs.robots)
+    return next((d for d in obs.robots if d.name in ahead and not _making_way(here, d)
                  and not _room_to_pass(ctx, here, d)), None)
 
 

@@ -15,7 +15,6 @@ from ltlfleet.coordination.standoff import (
     cut_regions,
     gives_way,
     my_side,
-    off_the_line,
     refuge_route,
     room_to_pass,
     route_length,
@@ -70,11 +69,8 @@ def test_cut_regions_are_exactly_the_regions_whose_removal_disconnects(seed: int
     assert cut_regions(ts) == brute
 
 
-@pytest.mark.parametrize("beside_m", [float("inf"), 0.65])
 @pytest.mark.parametrize("seed", range(25))
-def test_exactly_one_robot_gives_way_and_refuges_are_safe_to_stand_in(
-    seed: int, beside_m: float
-) -> None:
+def test_exactly_one_robot_gives_way_and_refuges_are_safe_to_stand_in(seed: int) -> None:
     ws, ts = _random_ts(seed)
     cuts = cut_regions(ts)
     centres = [r.centre for r in ws.regions]
@@ -84,25 +80,22 @@ def test_exactly_one_robot_gives_way_and_refuges_are_safe_to_stand_in(
         a, b = (int(x) for x in rng.choice(free, size=2))
         pa = Point(centres[a].x_m + rng.uniform(-0.4, 0.4), centres[a].y_m)
         pb = Point(centres[b].x_m, centres[b].y_m + rng.uniform(-0.4, 0.4))
-        one = gives_way(ts, cuts, centres, ("r1", a, pa), ("r2", b, pb), 0, beside_m)
-        two = gives_way(ts, cuts, centres, ("r2", b, pb), ("r1", a, pa), 0, beside_m)
+        one = gives_way(ts, cuts, centres, ("r1", a, pa), ("r2", b, pb))
+        two = gives_way(ts, cuts, centres, ("r2", b, pb), ("r1", a, pa))
         assert one != two  # the verdict is shared: exactly one gives way
-        later = gives_way(ts, cuts, centres, ("r1", a, pa), ("r2", b, pb), 3, beside_m)
-        assert later != gives_way(ts, cuts, centres, ("r2", b, pb), ("r1", a, pa), 3, beside_m)
-        beside = off_the_line(centres, pa, pb, beside_m)
-        assert all(beside(r) == off_the_line(centres, pb, pa, beside_m)(r) for r in free)
-        ways = [route_length(refuge_route(ts, x, y, cuts, my_side(centres, px, py),
-                                          beside=beside))
+        later = gives_way(ts, cuts, centres, ("r1", a, pa), ("r2", b, pb), turn=3)
+        assert later != gives_way(ts, cuts, centres, ("r2", b, pb), ("r1", a, pa), turn=3)
+        ways = [route_length(refuge_route(ts, x, y, cuts, my_side(centres, px, py)))
                 for x, y, px, py in ((a, b, pa, pb), (b, a, pb, pa))]
         close = ways[0] == ways[1] or abs(ways[0] - ways[1]) <= TURN_SPAN_MOVES
         # odd turns of the shared clock: the other one gives way, unless its way to a
         # refuge is much longer than this one's (or it has none)
         assert later == (two if close else one)
-        route = refuge_route(ts, a, b, cuts, my_side(centres, pa, pb), beside=beside)
+        route = refuge_route(ts, a, b, cuts, my_side(centres, pa, pb))
         if route:
             assert b not in route
             assert route[-1] not in cuts
-            assert route[-1] not in {int(j) for j in ts.neighbours(b)} or beside(route[-1])
+            assert route[-1] not in {int(j) for j in ts.neighbours(b)}
             for x, y in itertools.pairwise((a, *route)):
                 assert y in {int(j) for j in ts.neighbours(x)}
                 assert centres[y].distance_to(pa) < centres[y].distance_to(pb)
@@ -218,20 +211,3 @@ def test_room_to_pass_in_halls_and_open_cells_not_in_a_one_cell_corridor() -> No
                               Region("hall", Box(0, 2.3, 6, 3.85), frozenset({"hall"}))])
     assert room_to_pass(hall, Point(2.0, 3.05), Point(2.9, 3.05), footprint_m=0.2, pass_m=0.75)
     assert room_to_pass(hall, Point(2.0, 3.5), Point(2.8, 2.8), footprint_m=0.2, pass_m=0.75)
-
-
-def test_a_robot_at_a_room_mouth_steps_beside_the_other_robots_way_not_down_the_corridor() -> None:
-    # seed-17 corridor-0001: robot1 at the mouth R9 of a 2 x 3 room, robot0 in R8 on its
-    # way out through R9 and the corridor R10-R12. Every room cell is a neighbour of R8
-    # (8-connected), so without "beside" the only refuges lay past the corridor.
-    ws = grid_workspace(3, 7, 1.0, obstacle_cells=["R3", "R4", "R5", "R17", "R18", "R19"])
-    ts = transition_system(ws, connectivity=8)
-    cuts = cut_regions(ts)
-    centres = [r.centre for r in ws.regions]
-    me, other = ts.index_of("R9"), ts.index_of("R8")
-    side = my_side(centres, centres[me], centres[other])
-    far = refuge_route(ts, me, other, cuts, side)
-    assert far is not None and len(far) >= 5  # R10, R11, R12, R13, then a cell of the room
-    beside = off_the_line(centres, centres[me], centres[other], 0.65)
-    near = refuge_route(ts, me, other, cuts, side, beside=beside)
-    assert near is not None and [ts.names[r] for r in near] in (["R2"], ["R16"])

@@ -47,7 +47,6 @@ __all__ = [
     "gives_way",
     "my_side",
     "off_its_line",
-    "off_the_line",
     "refuge_route",
     "room_to_pass",
 ]
@@ -112,19 +111,16 @@ def refuge_route(
     ts: TransitionSystem, here: int, other: int, cuts: frozenset[int],
     allowed: Callable[[int, int], bool] = lambda _a, _b: True,
     score: Callable[[int], float] = lambda _r: 0.0,
-    beside: Callable[[int], bool] = lambda _r: False,
 ) -> tuple[int, ...] | None:
     """The regions from ``here`` (excluded) to the nearest refuge facing a robot in
     ``other``; () when ``here`` is one, None when there is none.
 
     Breadth-first over free regions, never entering ``other``; a refuge is not in
-    ``cuts`` and not a neighbour of ``other``, unless ``beside`` admits it (a
-    neighbour out of the other robot's way, :func:`off_the_line`). ``allowed(a, b)``
-    may veto the move a -> b (e.g. it would enter a trap region of the robot's Büchi
-    set). Of the refuges equally near, the one of highest ``score`` wins (ties: the
-    first found).
+    ``cuts`` and not a neighbour of ``other``. ``allowed(a, b)`` may veto the move
+    a -> b (e.g. it would enter a trap region of the robot's Büchi set). Of the refuges
+    equally near, the one of highest ``score`` wins (ties: the first found).
     """
-    near_other = {int(j) for j in ts.neighbours(other) if not beside(int(j))} | {other}
+    near_other = {int(j) for j in ts.neighbours(other)} | {other}
     prev: dict[int, int] = {here: here}
     layer = [here]
     while layer:
@@ -157,18 +153,6 @@ def off_its_line(centres: Sequence[Point], me: Point, other: Point, vx_mps: floa
         d = max(me.distance_to(other), 1e-9)
         ux, uy = (me.x_m - other.x_m) / d, (me.y_m - other.y_m) / d
     return lambda r: abs((centres[r].x_m - other.x_m) * uy - (centres[r].y_m - other.y_m) * ux)
-
-
-def off_the_line(centres: Sequence[Point], a: Point, b: Point, clear_m: float
-                 ) -> Callable[[int], bool]:
-    """Regions whose centre lies ``clear_m`` or more from the line through ``a`` and
-    ``b`` (two robots facing each other): a robot standing there is beside the other
-    one's way through ``a``, not in it. Symmetric in ``a`` and ``b``."""
-    d = a.distance_to(b)
-    if d == 0.0:
-        return lambda _r: False
-    ux, uy = (b.x_m - a.x_m) / d, (b.y_m - a.y_m) / d
-    return lambda r: abs((centres[r].x_m - a.x_m) * uy - (centres[r].y_m - a.y_m) * ux) >= clear_m
 
 
 def route_length(route: tuple[int, ...] | None) -> float:
@@ -238,7 +222,7 @@ def my_side(centres: Sequence[Point], me: Point, other: Point) -> Callable[[int,
 
 def gives_way(
     ts: TransitionSystem, cuts: frozenset[int], centres: Sequence[Point], me: Side,
-    other: Side, turn: int = 0, beside_m: float = math.inf,
+    other: Side, turn: int = 0,
 ) -> bool:
     """Whether the robot ``me`` gives way to ``other`` (each ``(name, region, position)``).
 
@@ -255,14 +239,12 @@ def gives_way(
     refuge at all was made to give way and could only hold.
     The Büchi sets are not used here (the other robot's is unknown): the lengths are
     those of the map alone, and the robot that gives way then looks for a route its
-    own task allows. A neighbour of the other robot's region that lies ``beside_m`` or
-    more off the line through the two robots counts as a refuge (:func:`off_the_line`).
+    own task allows.
     """
-    beside = off_the_line(centres, me[2], other[2], beside_m)
     mine = route_length(refuge_route(ts, me[1], other[1], cuts,
-                                     my_side(centres, me[2], other[2]), beside=beside))
+                                     my_side(centres, me[2], other[2])))
     theirs = route_length(refuge_route(ts, other[1], me[1], cuts,
-                                       my_side(centres, other[2], me[2]), beside=beside))
+                                       my_side(centres, other[2], me[2])))
     verdict = mine < theirs if mine != theirs else me[0] > other[0]
     close = mine == theirs or abs(mine - theirs) <= TURN_SPAN_MOVES
     return verdict != (turn % 2 == 1 and close)

@@ -71,14 +71,12 @@ from ltlfleet.runtime.strategies.comm_free_problem import (
     extrapolate,
     max_planes,
     mpc_problem_for,
-    standing,
     static_shapes,
     track_discs,
 )
 from ltlfleet.runtime.strategies.comm_free_standoff import (
     Standoff,
     meet,
-    no_way_past,
     resolve,
     retreat_target,
     update_stall,
@@ -184,8 +182,7 @@ class CommFreeStrategy:
         if verdict.standoff.retreating:
             _, refuge = retreat_target(ctx, obs, verdict.standoff)
             target = refuge if refuge is not None else target
-        elif (_let_pass(ctx, obs, tracked, target)  # a person crossing ahead, or a robot
-              or no_way_past(ctx, obs, target) is not None):  # with no way past: wait, aimed
+        elif _let_pass(ctx, obs, tracked, target):  # a person crossing ahead: wait, aimed
             goal = ctx.centres[target]
             turn = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds).w_radps
             mem = replace(mem, active=False, warm=None, last=None, tracked=tracked)
@@ -203,10 +200,9 @@ class CommFreeStrategy:
             activations += 1
             names = ", ".join(d.name for d in obs.robots + obs.people)
             events.append(Event("mpc_activation", f"#{activations}: sensed {names}"))
-        # A lost disc being passed stands where it was last seen; others move on.
+        # A disc being passed is kept where it was last seen; others move on for hold_s.
         discs = tuple(
-            standing(d) if d.name in memory.passing and seen < obs.time_s
-            else extrapolate(d, seen, obs.time_s)
+            extrapolate(d, seen, obs.time_s, 0.0 if d.name in memory.passing else math.inf)
             for d, seen in tracked
         )
         passing = discs_in_the_way(ctx, obs.pose, target, discs)

@@ -12,7 +12,7 @@ from ltlfleet.geometry import Point
 from ltlfleet.runtime.strategies import AgentContext, Observation, SensedDisc
 
 __all__ = ["BLOCK_S", "HOVER_M", "KEEP_LIMIT", "MEET_GAP_S", "RANGE_M", "SENSED_STILL_MPS",
-           "Meeting", "beside_clearance_m", "blocked_by", "done_here", "new_meeting", "parked_in_the_way",
+           "Meeting", "blocked_by", "done_here", "new_meeting", "parked_in_the_way",
            "update_meetings"]
 
 RANGE_M = 1.6
@@ -64,22 +64,9 @@ def new_meeting(ctx: AgentContext, obs: Observation, other: SensedDisc,
         return None
     me = (ctx.name, obs.region, obs.pose.point)
     them = (other.name, o, other.position)
-    beside_m = beside_clearance_m(ctx, other)
-    even, odd = (gives_way(ctx.ts, cuts, ctx.centres, me, them, turn, beside_m)
-                 for turn in (0, 1))
+    even, odd = (gives_way(ctx.ts, cuts, ctx.centres, me, them, turn) for turn in (0, 1))
     dist = obs.pose.point.distance_to(other.position)
     return Meeting(other.name, obs.time_s, obs.time_s, even, odd, dist_m=dist)
-
-
-def beside_clearance_m(ctx: AgentContext, other: SensedDisc) -> float:
-    """How far off the line through two robots a refuge next to the other robot must
-    lie: the passing distance of the MPC's right-hand rule (two footprints, clearance,
-    gap). In a 2 x 3 room at a corridor mouth every cell is a neighbour of the middle
-    ones (8-connected), so a robot facing one there backed off through the whole
-    corridor (seed-17 corridor-0001, robot1: five cells, 18 s each way) rather than
-    step into a side cell a metre off the other's way."""
-    mpc = ctx.mpc
-    return ctx.footprint_radius_m + other.radius_m + mpc.clearance_m + mpc.pass_gap_m
 
 
 def _seen(m: Meeting, d: SensedDisc, obs: Observation) -> Meeting:

@@ -31,7 +31,6 @@ __all__ = [
     "mpc_problem_for",
     "passing_rule",
     "smooth_velocity",
-    "standing",
     "static_shapes",
     "track_discs",
 ]
@@ -135,7 +134,7 @@ def max_planes(ctx: AgentContext) -> int:
 
 
 
-FALSIFY_MARGIN_M = 0.02
+FALSIFY_MARGIN_M = 0.1
 """A held disc this far inside the sensing disc, and not sensed, is known to be gone."""
 
 
@@ -207,15 +206,6 @@ def smooth_velocity(previous: SensedDisc | None, now: SensedDisc) -> SensedDisc:
     vx = a * now.vx_mps + (1.0 - a) * previous.vx_mps
     vy = a * now.vy_mps + (1.0 - a) * previous.vy_mps
     return SensedDisc(now.kind, now.name, now.position, vx, vy, now.radius_m)
-
-
-def standing(d: SensedDisc) -> SensedDisc:
-    """Disc ``d`` where it is, standing still: a robot lost while being passed is held
-    at its last position (:func:`track_discs`), and predicted forward at the velocity it
-    was lost with, it swept through the robot over the MPC's horizon, which backed off at
-    full speed from a robot that was not there (seed-17 corridor-0045: robot0 backed
-    1 m from robot1's ghost, twice in 10 s, at the mouth of a one-cell corridor)."""
-    return SensedDisc(d.kind, d.name, d.position, 0.0, 0.0, d.radius_m)
 
 
 def extrapolate(d: SensedDisc, seen_s: float, now_s: float, max_s: float = math.inf

@@ -50,7 +50,6 @@ from ltlfleet.control.nominal import start_progress
 from ltlfleet.coordination.standoff import (
     my_side,
     off_its_line,
-    off_the_line,
     refuge_route,
     room_to_pass,
 )
@@ -58,13 +57,11 @@ from ltlfleet.errors import InfeasibleTaskError
 from ltlfleet.geometry import Point
 from ltlfleet.planning import Plan, optimal_plan
 from ltlfleet.runtime.strategies import AgentContext, Event, Observation, SensedDisc
-from ltlfleet.runtime.strategies.comm_free_problem import discs_in_the_way
 from ltlfleet.runtime.strategies.comm_free_meeting import (
     KEEP_LIMIT,
     MEET_GAP_S,
     RANGE_M,
     Meeting,
-    beside_clearance_m,
     blocked_by,
     done_here,
     new_meeting,
@@ -73,14 +70,12 @@ from ltlfleet.runtime.strategies.comm_free_meeting import (
 )
 
 __all__ = ["KEEP_LIMIT", "MEET_GAP_S", "PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Meeting",
-           "RECENT_S", "Standoff", "Verdict", "meet", "no_way_past", "resolve", "retreat_target", "update_stall"]
+           "Standoff", "Verdict", "meet", "resolve", "retreat_target", "update_stall"]
 
 STALL_S = 3.0
 """Seconds without progress towards the target that make a robot stalled."""
 PROGRESS_M = 0.05
 """Progress: the distance to the target's centre fell by this much."""
-RECENT_S = 10.0
-"""A target left this recently keeps its best distance (:func:`update_stall`)."""
 AWAY_MPS = 0.05
 """A robot moving away from this one this fast is already making way."""
 WAIT_S = 20.0
@@ -103,8 +98,6 @@ class Standoff:
     wait_until_s: float = -math.inf
     step_s: float = -math.inf  # when the last region of the retreat route was entered
     meetings: tuple[Meeting, ...] = ()  # the meetings under way, one per other robot
-    recent: tuple[tuple[int, float, float], ...] = ()  # (target, best_m, left_s) of the
-    # targets left within RECENT_S: coming back to one is progress only if closer
 
     @property
     def retreating(self) -> bool:
@@ -135,29 +128,11 @@ class Verdict:
 
 
 def update_stall(s: Standoff, target: int, here: Point, goal: Point, now_s: float) -> Standoff:
-    """The stall clock after this tick: it restarts on progress, or on a new target that
-    is not one of the targets left less than :data:`RECENT_S` ago.
-
-    A robot pushed back across the boundary of the region it had just entered heads for
-    that region again (its target flips back), and once in, for the next one: two
-    comm-free robots nose to nose in a one-cell corridor swap targets every few
-    seconds, and a clock restarted at every switch never ran out (seed-17 corridor-0045:
-    robot0 flipped between R11 and R12 from 17 s to 31 s without being stalled, while
-    robot1, which was, kept its way three times and then gave way too). A target
-    returned to is measured against its best distance before.
-    """
+    """The stall clock after this tick (restarts on a new target or on progress)."""
     dist = here.distance_to(goal)
-    if s.target == target:
-        return replace(s, best_m=dist, since_s=now_s) if dist < s.best_m - PROGRESS_M else s
-    recent = tuple(r for r in s.recent if r[0] not in (target, s.target)
-                   and now_s - r[2] <= RECENT_S)
-    if s.target is not None:
-        recent = (*recent, (s.target, s.best_m, now_s))
-    before = next((r[1] for r in s.recent if r[0] == target and now_s - r[2] <= RECENT_S),
-                  math.inf)
-    if dist >= before - PROGRESS_M:  # back to a target it was as close to before
-        return replace(s, target=target, best_m=before, recent=recent)
-    return replace(s, target=target, best_m=dist, since_s=now_s, recent=recent)
+    if s.target != target or dist < s.best_m - PROGRESS_M:
+        return replace(s, target=target, best_m=dist, since_s=now_s)
+    return s
 
 
 def meet(s: Standoff, ctx: AgentContext, obs: Observation, cuts: frozenset[int]) -> Standoff:
@@ -237,22 +212,6 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
                            wait_until_s=math.inf), None, (ev,))
 
 
-def no_way_past(ctx: AgentContext, obs: Observation, target: int) -> SensedDisc | None:
-    """A sensed robot in the way to region ``target`` that is not making way, with no
-    room to pass it (:func:`_room_to_pass`): the robot then stands and lets this rule
-    decide, rather than let the MPC try again and again.
-
-    With a robot in a one-cell corridor before it, the MPC backs off 0.2 m and arcs
-    forward to squeeze past along the wall; re-solved every tick, the robot lunged
-    back and forth at 0.8 m from the other one (which did the same), and each lunge
-    forward was progress to the stall clock (seed-17 corridor-0045: 14 s of it before
-    either robot was judged, and both gave way in the end)."""
-    here = obs.pose.point
-    ahead = discs_in_the_way(ctx, obs.pose, target, obs.robots)
-    return next((d for d in obs.robots if d.name in ahead and not _making_way(here, d)
-                 and not _room_to_pass(ctx, here, d)), None)
-
-
 def _room_to_pass(ctx: AgentContext, here: Point, other: SensedDisc) -> bool:
     """:func:`~ltlfleet.coordination.standoff.room_to_pass` with the passing distance of
     the MPC's right-hand rule."""
@@ -306,9 +265,8 @@ def _safe_route(ctx: AgentContext, obs: Observation, o: int, other: SensedDisc,
     here = obs.pose.point
     side = my_side(ctx.centres, here, other.position)
     score = off_its_line(ctx.centres, here, other.position, other.vx_mps, other.vy_mps)
-    beside = off_the_line(ctx.centres, here, other.position, beside_clearance_m(ctx, other))
     route = refuge_route(ctx.ts, region, o, cuts, lambda a, b: b not in traps and side(a, b),
-                         score, beside)
+                         score)
     if not route:
         return route
     return route if ctx.task.keeps_task(obs.buchi, route) else None

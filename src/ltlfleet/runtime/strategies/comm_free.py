@@ -200,7 +200,8 @@ class CommFreeStrategy:
             activations += 1
             names = ", ".join(d.name for d in obs.robots + obs.people)
             events.append(Event("mpc_activation", f"#{activations}: sensed {names}"))
-        # A disc being passed is kept where it was last seen; others move on for hold_s.
+        # A lost disc being passed is kept where it was last seen (the MPC predicts it on
+        # from there at its last velocity); others are extrapolated for hold_s.
         discs = tuple(
             extrapolate(d, seen, obs.time_s, 0.0 if d.name in memory.passing else math.inf)
             for d, seen in tracked

@@ -132,8 +132,8 @@ class LocalCommStrategy:
             return self._finish(ctx, obs, mem, _STOP, [], "hold", None, events)
         if mem.lost:  # out of the trap again (it can only have crossed an obstacle)
             mem = replace(mem, lost=False)
-        if mem.retreat is not None and mem.retreat.route:  # walkers coming: give way instead
-            if not people_coming(ctx, obs):
+        if mem.retreat is not None and mem.retreat.route:  # walkers coming, or a robot on
+            if not (people_coming(ctx, obs) or retreat.blocked(obs, mem.retreat, ctx)):  # it
                 return self._retreat(ctx, obs, mem, ())
             mem = replace(mem, retreat=None, mode="hold", hold_until_s=obs.time_s)
         if mem.mode == "local":

@@ -8,7 +8,8 @@ along the passage to the nearest *refuge* away from the robot it yields to, the
 *keeper* (:func:`~ltlfleet.coordination.standoff.refuge_route` with
 :func:`~ltlfleet.coordination.standoff.my_side`: never through, never towards the
 keeper; never into a trap region; of equally near refuges the one farthest off the
-keeper's line), and waits there until the pair is out of conflict.
+keeper's line; nor towards any other robot heard or sensed), and waits there until
+the pair is out of conflict.
 
 From the first tick of the retreat until then it lists the keeper in ``yields_to``
 (:func:`committed_to`): a commitment the keeper reads from the broadcast.
@@ -32,10 +33,11 @@ from ltlfleet.coordination.standoff import cut_regions, my_side, off_its_line, r
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Point
 from ltlfleet.runtime.strategies import AgentContext, Observation
+from ltlfleet.runtime.strategies.local_comm_exchange import received
 from ltlfleet.runtime.strategies.local_comm_motion import guard
 
-__all__ = ["RETREAT_BASE_S", "RETREAT_PER_MOVE_S", "Retreat", "commitment_s", "committed_to",
-           "plan_retreat", "renewed", "step"]
+__all__ = ["RETREAT_BASE_S", "RETREAT_PER_MOVE_S", "Retreat", "blocked", "commitment_s",
+           "committed_to", "plan_retreat", "renewed", "step"]
 
 RETREAT_BASE_S = 20.0
 """The commitment lasts this long beyond :data:`RETREAT_PER_MOVE_S` per move of the route."""
@@ -89,14 +91,36 @@ def plan_retreat(ctx: AgentContext, obs: Observation, higher: list[Conflict],
     at = Point(*keeper.message.position)
     vel = next(((d.vx_mps, d.vy_mps) for d in obs.robots if d.name == keeper.other), (0.0, 0.0))
     traps = ctx.task.trap_regions(obs.buchi)
-    side = my_side(ctx.centres, here, at)
+    sides = [my_side(ctx.centres, here, p) for p in (at, *_others(obs, keeper.other))]
     route = refuge_route(
         ctx.ts, region, ctx.workspace.index_of(keeper.message.regions[0]), cuts,
-        lambda a, b: b not in traps and side(a, b), off_its_line(ctx.centres, here, at, *vel),
+        lambda a, b: b not in traps and all(side(a, b) for side in sides),
+        off_its_line(ctx.centres, here, at, *vel),
     )
     if not route or not ctx.task.keeps_task(obs.buchi, route):
         return None
     return Retreat(keeper.other, route, obs.time_s + commitment_s(len(route)))
+
+
+def _others(obs: Observation, keeper: str) -> tuple[Point, ...]:
+    """Where the robots other than ``keeper`` stand, heard or sensed: the retreat never
+    backs towards one of them either (:func:`plan_retreat`). In seed-23 corridor-0033 a
+    robot yielding to one behind it in a room backed into a six-cell corridor towards a
+    robot standing in it, nose to nose; both stood until the commitment ran out, 66 s."""
+    heard = {m.robot: Point(*m.points[0]) for m in received(obs)}
+    heard.update({d.name: d.position for d in obs.robots})
+    return tuple(p for name, p in sorted(heard.items()) if name != keeper)
+
+
+def blocked(obs: Observation, r: Retreat, ctx: AgentContext) -> bool:
+    """Whether a robot other than the keeper, heard or sensed, stands nearer to the
+    centre of the route's next region than this robot does: the retreat would back into
+    it. The robot then gives the retreat up (and its commitment) and yields afresh; a
+    robot beyond the sensing radius when the retreat was planned is seen only now."""
+    if not r.route:
+        return False
+    here, goal = obs.pose.point, ctx.centres[r.route[0]]
+    return any(goal.distance_to(p) <= goal.distance_to(here) for p in _others(obs, r.keeper))
 
 
 def step(ctx: AgentContext, obs: Observation, r: Retreat) -> tuple[Retreat, Command | None]:

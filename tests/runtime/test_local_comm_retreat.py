@@ -145,3 +145,31 @@ def test_a_keeper_does_not_defer_to_a_holding_robot_committed_to_it() -> None:
         holder = LocalTrajectory("robot0", 0.0, 0, ((2.8, 1.5),), ("R12",), 9.0, "hold",
                                  listed, 0.0)
         assert bool(jam.blockers(ctx, obs, me, [holder], want)) == counts
+
+
+def test_a_retreat_never_backs_towards_another_robot_and_is_given_up_when_one_is_there() -> None:
+    """Seed-23 corridor-0033: a robot yielding to one behind it backed into the corridor
+    towards a third robot standing in it, and the two stood nose to nose until the
+    commitment ran out (66 s). A robot heard on the retreat's side vetoes the route; one
+    heard only once the retreat is under way ends it."""
+    from ltlfleet.runtime.strategies import Received
+    from ltlfleet.runtime.strategies.local_comm_exchange import CHANNEL
+    from ltlfleet.transport import codec
+
+    ctx = _corridor_ctx("robot0")
+    keeper = LocalTrajectory("robot1", 0.0, 0, ((2.7, 1.5),), ("R12", "R13"), 5.0)
+    conflict = [Conflict("robot1", frozenset({"R12", "R13"}), keeper)]
+    obs = _obs(ctx, "R13", 3.4)
+    free = retreat.plan_retreat(ctx, obs, conflict)
+    assert free is not None and not retreat.blocked(obs, free, ctx)
+    third = LocalTrajectory("robot2", 0.0, 0, ((4.1, 1.5),), ("R14",), 7.0)
+    heard = (Received(CHANNEL, "robot2", codec.encode(third)),)
+    crowded = Observation(obs.time_s, obs.pose, obs.last_command, obs.region, obs.buchi,
+                          obs.progress, (), (), messages=heard)
+    assert retreat.plan_retreat(ctx, crowded, conflict) is None
+    assert retreat.blocked(crowded, free, ctx)  # planned before robot2 was heard
+    behind = LocalTrajectory("robot2", 0.0, 0, ((1.2, 1.5),), ("R11",), 7.0)
+    aside = (Received(CHANNEL, "robot2", codec.encode(behind)),)
+    assert not retreat.blocked(Observation(obs.time_s, obs.pose, obs.last_command, obs.region,
+                                           obs.buchi, obs.progress, (), (), messages=aside),
+                               free, ctx)

@@ -161,15 +161,15 @@ def test_a_retreat_never_backs_towards_another_robot_and_is_given_up_when_one_is
     conflict = [Conflict("robot1", frozenset({"R12", "R13"}), keeper)]
     obs = _obs(ctx, "R13", 3.4)
     free = retreat.plan_retreat(ctx, obs, conflict)
-    assert free is not None and not retreat.blocked(obs, free, ctx)
+    assert free is not None and not retreat.blocked(ctx, obs, free)
     third = LocalTrajectory("robot2", 0.0, 0, ((4.1, 1.5),), ("R14",), 7.0)
     heard = (Received(CHANNEL, "robot2", codec.encode(third)),)
     crowded = Observation(obs.time_s, obs.pose, obs.last_command, obs.region, obs.buchi,
                           obs.progress, (), (), messages=heard)
     assert retreat.plan_retreat(ctx, crowded, conflict) is None
-    assert retreat.blocked(crowded, free, ctx)  # planned before robot2 was heard
+    assert retreat.blocked(ctx, crowded, free)  # planned before robot2 was heard
     behind = LocalTrajectory("robot2", 0.0, 0, ((1.2, 1.5),), ("R11",), 7.0)
     aside = (Received(CHANNEL, "robot2", codec.encode(behind)),)
-    assert not retreat.blocked(Observation(obs.time_s, obs.pose, obs.last_command, obs.region,
-                                           obs.buchi, obs.progress, (), (), messages=aside),
-                               free, ctx)
+    assert not retreat.blocked(ctx, Observation(obs.time_s, obs.pose, obs.last_command,
+                                                obs.region, obs.buchi, obs.progress, (), (),
+                                                messages=aside), free)

@@ -133,7 +133,7 @@ class LocalCommStrategy:
         if mem.lost:  # out of the trap again (it can only have crossed an obstacle)
             mem = replace(mem, lost=False)
         if mem.retreat is not None and mem.retreat.route:  # walkers coming, or a robot on
-            if not (people_coming(ctx, obs) or retreat.blocked(obs, mem.retreat, ctx)):  # it
+            if not (people_coming(ctx, obs) or retreat.blocked(ctx, obs, mem.retreat)):  # it
                 return self._retreat(ctx, obs, mem, ())
             mem = replace(mem, retreat=None, mode="hold", hold_until_s=obs.time_s)
         if mem.mode == "local":

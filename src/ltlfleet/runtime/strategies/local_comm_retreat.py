@@ -112,7 +112,7 @@ def _others(obs: Observation, keeper: str) -> tuple[Point, ...]:
     return tuple(p for name, p in sorted(heard.items()) if name != keeper)
 
 
-def blocked(obs: Observation, r: Retreat, ctx: AgentContext) -> bool:
+def blocked(ctx: AgentContext, obs: Observation, r: Retreat) -> bool:
     """Whether a robot other than the keeper, heard or sensed, stands nearer to the
     centre of the route's next region than this robot does: the retreat would back into
     it. The robot then gives the retreat up (and its commitment) and yields afresh; a

@@ -21,13 +21,13 @@ from __future__ import annotations
 
 import math
 
+from ltlfleet.control.nominal import REVERSE_RAD
 from ltlfleet.geometry import Point, Pose
 
 __all__ = ["CANDIDATES", "EXTRA_SAMPLES", "resume_cost_s"]
 
 CANDIDATES = 8  # clear nodes to compare ...
 EXTRA_SAMPLES = 200  # ... or this many samples after the first, whichever comes first
-_REVERSE_RAD = 2.0  # the plan follower drives backwards to a goal this far off its heading
 
 
 def resume_cost_s(
@@ -45,5 +45,5 @@ def resume_cost_s(
         return time_s
     bearing = math.atan2(goal.y_m - pose.y_m, goal.x_m - pose.x_m)
     off = abs(math.remainder(bearing - pose.theta_rad, 2.0 * math.pi))
-    turn = math.pi - off if off > _REVERSE_RAD else off
+    turn = math.pi - off if off > REVERSE_RAD else off  # the follower backs to it
     return time_s + turn / max(w_max_radps, 1e-9) + dist / max(v_max_mps, 1e-9)

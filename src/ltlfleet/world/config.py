@@ -63,6 +63,9 @@ class MpcParams(_Frozen):
     robot_influence_m: float = Field(
         0.75, ge=0, description="the same for sensed robots (they run the same shield)"
     )
+    crossing_influence_m: float = Field(
+        0.25, ge=0, description="comm-free: the same for a robot that waits at a crossing"
+    )
     smoothing_m: float = Field(0.05, gt=0, description="log-sum-exp length for polygon corners")
     clearance_m: float = Field(0.05, ge=0, description="extra margin added to obstacle radii")
     trap_margin_m: float = Field(0.05, ge=0, description="trap regions inflated by this")

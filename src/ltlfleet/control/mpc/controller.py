@@ -215,6 +215,7 @@ def _pack(solver: MpcSolver, state: Pose, problem: MpcProblem, terminal_on: bool
         clearance_m=prm.clearance_m, trap_margin_m=prm.trap_margin_m,
         terminal_margin_m=prm.terminal_margin_m, workspace_margin_m=prm.workspace_margin_m,
         influence_m=prm.influence_m, robot_influence_m=prm.robot_influence_m,
+        crossing_influence_m=prm.crossing_influence_m,
     )
 
 

@@ -96,11 +96,13 @@ def pack_parameters(
     workspace_margin_m: float = 0.05,
     influence_m: float = 0.0,
     robot_influence_m: float = 0.0,
+    crossing_influence_m: float = 0.0,
 ) -> NDArray[np.float64]:
     """The parameter vector for one solve; raises SolverError if a slot count is exceeded.
 
     ``influence_m`` (people) and ``robot_influence_m`` (discs listed in
-    ``problem.robots``) set where each disc's 1/dist penalty is cut off (0: never).
+    ``problem.robots``) and ``crossing_influence_m`` (``problem.waiting``) set where each
+    disc's 1/dist penalty is cut off (0: never).
     """
     k = layout.max_planes
     p: list[float] = [state.x_m, state.y_m, state.theta_rad]
@@ -128,7 +130,8 @@ def pack_parameters(
         )
     for j, d in enumerate(problem.moving):
         radius = d.radius_m + problem.robot_radius_m + clearance_m
-        reach = robot_influence_m if j in problem.robots else influence_m
+        reach = (crossing_influence_m if j in problem.waiting
+                 else robot_influence_m if j in problem.robots else influence_m)
         p += [d.x_m, d.y_m, d.vx_mps, d.vy_mps, radius, 1.0, _cut(reach)]
     for i in range(layout.max_obstacles - len(problem.moving)):
         p += [FAR_M + 10.0 * i, FAR_M, 0.0, 0.0, 0.0, 0.0, 0.0]

@@ -51,7 +51,6 @@ from ltlfleet.control.nominal import (
     two_way_command,
 )
 from ltlfleet.coordination.motion import detour_point, trap_stop, wall_stop
-from ltlfleet.coordination.people import crossing_ahead
 from ltlfleet.coordination.standoff import cut_regions
 from ltlfleet.dynamics import Command
 from ltlfleet.geometry import Point, Pose
@@ -63,6 +62,7 @@ from ltlfleet.runtime.strategies import (
     Observation,
     SensedDisc,
 )
+from ltlfleet.runtime.strategies.comm_free_crossing import let_pass, waits_for_me
 from ltlfleet.runtime.strategies.comm_free_problem import (
     DISC_TIERS,
     MAX_STATIC,
@@ -86,7 +86,6 @@ from ltlfleet.runtime.strategies.nominal import NominalStrategy, task_lost
 __all__ = ["CommFreeMemory", "CommFreeStrategy", "make", "mpc_problem_for", "static_shapes"]
 
 DETOUR_MARGIN_M = 0.03  # clearance asked of the straight line to the next waypoint
-LET_PASS_KEEP_M = 0.35  # a crossing person this far from the footprint: wait, no MPC
 STILL_MPS, STILL_RADPS = 0.02, 0.05  # a command this small stands still
 
 
@@ -182,7 +181,7 @@ class CommFreeStrategy:
         if verdict.standoff.retreating:
             _, refuge = retreat_target(ctx, obs, verdict.standoff)
             target = refuge if refuge is not None else target
-        elif _let_pass(ctx, obs, tracked, target):  # a person crossing ahead: wait, aimed
+        elif let_pass(ctx, obs, tracked, target):  # crossing ahead: wait, aimed
             goal = ctx.centres[target]
             turn = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds).w_radps
             mem = replace(mem, active=False, warm=None, last=None, tracked=tracked)
@@ -201,19 +200,23 @@ class CommFreeStrategy:
             names = ", ".join(d.name for d in obs.robots + obs.people)
             events.append(Event("mpc_activation", f"#{activations}: sensed {names}"))
         # A lost disc being passed is kept where it was last seen (the MPC predicts it on
-        # from there at its last velocity); others are extrapolated for hold_s.
+        # from there at its last velocity); others are extrapolated for hold_s. A robot
+        # that waits for this one at a crossing is predicted standing.
+        waiting = frozenset(d.name for d, _ in tracked if waits_for_me(ctx, obs, d))
         discs = tuple(
-            extrapolate(d, seen, obs.time_s, 0.0 if d.name in memory.passing else math.inf)
+            extrapolate(replace(d, vx_mps=0.0, vy_mps=0.0) if d.name in waiting else d, seen,
+                        obs.time_s, 0.0 if d.name in memory.passing else math.inf)
             for d, seen in tracked
         )
-        passing = discs_in_the_way(ctx, obs.pose, target, discs)
+        passing = discs_in_the_way(ctx, obs.pose, target, discs) - waiting
         solver = self.solver_for(len(discs))
         lay = solver.layout
         via = detour_point(ctx.workspace, obs.pose.point, obs.region, target,
                            ctx.centres[target], footprint_m=ctx.footprint_radius_m,
                            margin_m=DETOUR_MARGIN_M)
         problem = mpc_problem_for(ctx, obs, target, discs=discs, max_sensed=lay.max_obstacles,
-                                  max_static=lay.max_static, max_traps=lay.max_traps, goal=via)
+                                  max_static=lay.max_static, max_traps=lay.max_traps, goal=via,
+                                  beside=waiting)
         result = solver.solve(obs.pose, problem, memory.warm if memory.active else None)
         failures = memory.failures
         if not result.status.ok:
@@ -248,23 +251,6 @@ def _still_passing(obs: Observation, memory: CommFreeMemory) -> frozenset[str]:
     if memory.active and still and not (obs.robots or obs.people):
         return frozenset()
     return memory.passing
-
-
-def _let_pass(ctx: AgentContext, obs: Observation,
-              tracked: tuple[tuple[SensedDisc, float], ...], target: int) -> bool:
-    """Whether every sensed disc is a person who will cross the way to ``target`` without
-    coming at the robot (:func:`~ltlfleet.coordination.people.crossing_ahead`): then the
-    robot waits, turned towards its goal, rather than backing off and turning round."""
-    here, goal = obs.pose.point, ctx.centres[target]
-    if not tracked or any(d.kind != "person" for d, _ in tracked):
-        return False
-    r = ctx.footprint_radius_m
-    return all(
-        crossing_ahead(here, goal, d.disc,
-                       way_m=r + d.radius_m + ctx.mpc.clearance_m,
-                       keep_m=r + d.radius_m + LET_PASS_KEEP_M, horizon_s=ctx.mpc.horizon_s)
-        for d, seen in tracked if seen == obs.time_s
-    ) and any(seen == obs.time_s for _, seen in tracked)
 
 
 def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed: Any,

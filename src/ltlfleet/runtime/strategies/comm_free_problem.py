@@ -60,6 +60,7 @@ def mpc_problem_for(
     ctx: AgentContext, obs: Observation, target: int, *, max_sensed: int = MAX_SENSED,
     max_static: int = MAX_STATIC, max_traps: int = MAX_TRAPS,
     discs: tuple[SensedDisc, ...] | None = None, goal: Point | None = None,
+    beside: frozenset[str] = frozenset(),
 ) -> MpcProblem:
     """The instance of eq. (3) for this robot and tick, X_des = region ``target``.
 
@@ -68,7 +69,9 @@ def mpc_problem_for(
     reach within the horizon (plus a metre) fill the solver's fixed slots. ``discs``
     replaces the sensed robots and people (e.g. with recently lost ones added); ``goal``
     replaces the centre of X_des as the tracked point (a detour through a shared edge),
-    without the terminal condition.
+    without the terminal condition. The robots named in ``beside`` wait beside the way at
+    a crossing: they are not passed by the right-hand rule, and their penalty is cut off
+    at ``crossing_influence_m``.
     """
     p = obs.pose.point
     reach = ctx.bounds.v_max_mps * ctx.mpc.horizon_s + 1.0
@@ -80,7 +83,8 @@ def mpc_problem_for(
     region = ctx.workspace.regions[target]
     static = _nearest(static_shapes(ctx), p, reach, max_static)
     near_traps = _nearest(traps, p, reach, max_traps)
-    robots = tuple(m for m, d in zip(moving, sensed, strict=False) if d.kind == "robot")
+    robots = tuple(m for m, d in zip(moving, sensed, strict=False)
+                   if d.kind == "robot" and d.name not in beside)
     passing = passing_point(obs.pose, ctx.centres[target], robots, passing_rule(ctx),
                             workspace=ctx.workspace.bounds, static=static, traps=near_traps)
     aim = ctx.centres[target] if goal is None else goal
@@ -96,6 +100,7 @@ def mpc_problem_for(
         robots=frozenset(j for j, d in enumerate(sensed[:max_sensed]) if d.kind == "robot"
                          and in_the_way(obs.pose, ctx.centres[target], (d.disc,),
                                         passing_rule(ctx)) is None),  # beside: less berth
+        waiting=frozenset(j for j, d in enumerate(sensed[:max_sensed]) if d.name in beside),
     )
 
 

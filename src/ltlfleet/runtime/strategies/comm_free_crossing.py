@@ -1,0 +1,88 @@
+"""When a ``comm-free`` robot waits where it is, turned towards its goal, for what crosses
+its way ahead, rather than letting the MPC back it off.
+
+A person crossing the way without coming at the robot is let pass (people do not react
+to robots). A robot crossing it is let pass if it reaches the crossing first
+(:func:`~ltlfleet.coordination.crossing.reaches_crossing_first`). The two judge alike,
+so one waits, and the other, which would otherwise predict the waiting robot driving on
+into its way, predicts it standing (:func:`waits_for_me`) and drives on past it.
+Before this rule both MPCs predicted the other driving into them and backed off, each
+lost the other from its 0.8 m sensing disc, came back and met again: eval ``grid-0010``
+of seed 23, robot0 spent 13 s in one cell on a perpendicular crossing that the nominal
+controller makes in 3 s.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ltlfleet.coordination.crossing import reaches_crossing_first
+from ltlfleet.coordination.people import crossing_ahead
+from ltlfleet.geometry import MovingDisc, Point
+from ltlfleet.runtime.strategies import AgentContext, Observation, SensedDisc
+
+__all__ = ["LET_PASS_KEEP_M", "MOVING_MPS", "ROBOT_KEEP_M", "let_pass", "waits_for_me"]
+
+LET_PASS_KEEP_M = 0.35
+"""A crossing person passes this far from the footprint at least, or the MPC drives."""
+ROBOT_KEEP_M = 0.1
+"""The same for a crossing robot (it runs the same MPC and shield)."""
+MOVING_MPS = 0.1
+"""A robot slower than this is not crossing anyone's way; a robot that drives slower
+than this (turning on the spot, say) counts as setting off at full speed."""
+
+
+def let_pass(ctx: AgentContext, obs: Observation,
+             tracked: tuple[tuple[SensedDisc, float], ...], target: int) -> bool:
+    """Whether the robot waits, aimed at region ``target``: something is sensed this tick,
+    every disc sensed this tick crosses the way ahead without coming at the robot, each
+    robot among them reaches the crossing first, and no robot is only held in view."""
+    now = tuple(d for d, seen in tracked if seen == obs.time_s)
+    if not now or any(d.kind == "robot" for d, seen in tracked if seen < obs.time_s):
+        return False
+    here, goal = obs.pose.point, ctx.centres[target]
+    r = ctx.footprint_radius_m
+    speed = obs.last_command.v_mps
+    speed = speed if speed >= MOVING_MPS else ctx.bounds.v_max_mps
+    for d in now:
+        way_m = r + d.radius_m + ctx.mpc.clearance_m
+        if d.kind == "person":
+            if not crossing_ahead(here, goal, d.disc, way_m=way_m,
+                                  keep_m=r + d.radius_m + LET_PASS_KEEP_M,
+                                  horizon_s=ctx.mpc.horizon_s):
+                return False
+        elif not _waits_for(ctx, (here, goal, speed, ctx.name), d.disc, d.name, way_m):
+            return False
+    return True
+
+
+def waits_for_me(ctx: AgentContext, obs: Observation, d: SensedDisc) -> bool:
+    """Whether robot ``d`` waits for this one by :func:`let_pass` (this one reaches their
+    crossing first): the MPC is then to predict it standing, and not to pass it by the
+    right-hand rule (it is beside the way, not on it)."""
+    speed = math.hypot(d.vx_mps, d.vy_mps)
+    mine = obs.last_command.v_mps
+    if d.kind != "robot" or speed < MOVING_MPS or mine < MOVING_MPS:
+        return False
+    horizon_s = ctx.mpc.horizon_s
+    goal = Point(d.position.x_m + d.vx_mps * horizon_s, d.position.y_m + d.vy_mps * horizon_s)
+    th = obs.pose.theta_rad
+    me = MovingDisc(obs.pose.x_m, obs.pose.y_m, ctx.footprint_radius_m,
+                    mine * math.cos(th), mine * math.sin(th))
+    way_m = d.radius_m + ctx.footprint_radius_m + ctx.mpc.clearance_m
+    return _waits_for(ctx, (d.position, goal, speed, d.name), me, ctx.name, way_m)
+
+
+def _waits_for(ctx: AgentContext, robot: tuple[Point, Point, float, str], other: MovingDisc,
+               other_name: str, way_m: float) -> bool:
+    """Whether ``robot`` (position, goal, speed, name) waits for robot ``other``: it
+    crosses the way ahead without coming within :data:`ROBOT_KEEP_M` of the footprint and
+    reaches the crossing first."""
+    here, goal, speed, name = robot
+    way = (goal.x_m - here.x_m, goal.y_m - here.y_m)
+    there = Point(other.x_m, other.y_m)
+    velocity = (other.vx_mps, other.vy_mps)
+    return math.hypot(*velocity) >= MOVING_MPS and reaches_crossing_first(
+        here, way, speed, there, velocity, me=name, other=other_name,
+    ) and crossing_ahead(here, goal, other, way_m=way_m, keep_m=way_m + ROBOT_KEEP_M,
+                         horizon_s=ctx.mpc.horizon_s)

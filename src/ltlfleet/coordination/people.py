@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from ltlfleet.coordination.conflicts import Conflict, conflict_regions
 from ltlfleet.coordination.messages import LocalTrajectory
 from ltlfleet.coordination.trajectory import path_regions
-from ltlfleet.geometry import MovingDisc, Point
+from ltlfleet.geometry import MovingDisc, Point, point_segment_distance
 from ltlfleet.world.regions import Workspace
 
 __all__ = [
@@ -87,7 +87,7 @@ def meeting_regions(
             break
         t1 = min(horizon_s, t0 + rule.slack_s)
         p = Point(x, y)
-        gap = _segment_distance(p, person.centre_at(t0), person.centre_at(t1))
+        gap = point_segment_distance(p, person.centre_at(t0), person.centre_at(t1))
         if gap < rule.reach_m + person.radius_m:
             r = ws.region_index_at(p)
             if r is not None:
@@ -127,13 +127,6 @@ def person_conflicts(
     return tuple(sorted(out, key=lambda c: c.other))
 
 
-def _segment_distance(p: Point, a: Point, b: Point) -> float:
-    dx, dy = b.x_m - a.x_m, b.y_m - a.y_m
-    n2 = dx * dx + dy * dy
-    t = 0.0 if n2 == 0.0 else max(0.0, min(1.0, ((p.x_m - a.x_m) * dx + (p.y_m - a.y_m) * dy) / n2))
-    return p.distance_to(Point(a.x_m + t * dx, a.y_m + t * dy))
-
-
 def crossing_ahead(
     here: Point, goal: Point, person: MovingDisc, *, way_m: float, keep_m: float,
     horizon_s: float, dt_s: float = 0.1,
@@ -150,5 +143,5 @@ def crossing_ahead(
         c = person.centre_at(k * dt_s)
         if c.distance_to(here) < keep_m:
             return False
-        crosses = crosses or _segment_distance(c, here, goal) < way_m
+        crosses = crosses or point_segment_distance(c, here, goal) < way_m
     return crosses

@@ -9,6 +9,7 @@ from ltlfleet.geometry.shapes import (
     Shape,
     distance_point_shape,
     distance_segment_shape,
+    point_segment_distance,
     segment_intersects_shape,
     wrap_angle,
 )
@@ -22,6 +23,7 @@ __all__ = [
     "Shape",
     "distance_point_shape",
     "distance_segment_shape",
+    "point_segment_distance",
     "segment_intersects_shape",
     "wrap_angle",
 ]

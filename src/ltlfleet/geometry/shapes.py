@@ -120,7 +120,8 @@ def _edges(shape: Shape) -> list[tuple[Point, Point]]:
     return list(zip(v, v[1:] + v[:1], strict=True))
 
 
-def _point_segment_distance(p: Point, a: Point, b: Point) -> float:
+def point_segment_distance(p: Point, a: Point, b: Point) -> float:
+    """Distance from ``p`` to the segment from ``a`` to ``b``."""
     dx, dy = b.x_m - a.x_m, b.y_m - a.y_m
     length_sq = dx * dx + dy * dy
     if length_sq == 0.0:
@@ -138,7 +139,7 @@ def distance_point_shape(p: Point, shape: Shape) -> float:
         return math.hypot(dx, dy)
     if shape.contains(p):
         return 0.0
-    return min(_point_segment_distance(p, a, b) for a, b in _edges(shape))
+    return min(point_segment_distance(p, a, b) for a, b in _edges(shape))
 
 
 def _segments_cross(a: Point, b: Point, c: Point, d: Point) -> bool:
@@ -165,9 +166,9 @@ def distance_segment_shape(a: Point, b: Point, shape: Shape) -> float:
             return 0.0
         best = min(
             best,
-            _point_segment_distance(c, a, b),
-            _point_segment_distance(d, a, b),
-            _point_segment_distance(a, c, d),
-            _point_segment_distance(b, c, d),
+            point_segment_distance(c, a, b),
+            point_segment_distance(d, a, b),
+            point_segment_distance(a, c, d),
+            point_segment_distance(b, c, d),
         )
     return best

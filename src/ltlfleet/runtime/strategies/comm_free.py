@@ -62,7 +62,12 @@ from ltlfleet.runtime.strategies import (
     Observation,
     SensedDisc,
 )
-from ltlfleet.runtime.strategies.comm_free_crossing import let_pass, waits_for_me
+from ltlfleet.runtime.strategies.comm_free_crossing import (
+    clear_of_way,
+    let_pass,
+    receding,
+    waits_for_me,
+)
 from ltlfleet.runtime.strategies.comm_free_problem import (
     DISC_TIERS,
     MAX_STATIC,
@@ -184,7 +189,9 @@ class CommFreeStrategy:
         elif let_pass(ctx, obs, tracked, target):  # crossing ahead: wait, aimed
             goal = ctx.centres[target]
             turn = nominal_command(obs.pose, goal, ctx.nominal, ctx.bounds).w_radps
-            mem = replace(mem, active=False, warm=None, last=None, tracked=tracked)
+            let = {d.name for d, seen in tracked if seen == obs.time_s}
+            mem = replace(mem, active=False, warm=None, last=None, tracked=tracked,
+                          passing=mem.passing - let)  # they drive on: extrapolate them
             return Decision(Command(0.0, turn), mem, plan, tuple(events))
         return self._drive(ctx, obs, mem, tracked, target, plan, events)
 
@@ -208,7 +215,12 @@ class CommFreeStrategy:
                         obs.time_s, 0.0 if d.name in memory.passing else math.inf)
             for d, seen in tracked
         )
-        passing = discs_in_the_way(ctx, obs.pose, target, discs) - waiting
+        # Robots that wait for this one, drive away from it or stand clear of its way are
+        # not passed, and kept a smaller berth from (docs/mpc.md, crossings).
+        goal = ctx.centres[target]
+        beside = waiting | {d.name for d in discs if d.kind == "robot" and (
+            receding(obs.pose.point, d.disc) or clear_of_way(ctx, obs.pose.point, goal, d))}
+        passing = discs_in_the_way(ctx, obs.pose, target, discs) - beside
         solver = self.solver_for(len(discs))
         lay = solver.layout
         via = detour_point(ctx.workspace, obs.pose.point, obs.region, target,
@@ -216,7 +228,7 @@ class CommFreeStrategy:
                            margin_m=DETOUR_MARGIN_M)
         problem = mpc_problem_for(ctx, obs, target, discs=discs, max_sensed=lay.max_obstacles,
                                   max_static=lay.max_static, max_traps=lay.max_traps, goal=via,
-                                  beside=waiting)
+                                  beside=beside)
         result = solver.solve(obs.pose, problem, memory.warm if memory.active else None)
         failures = memory.failures
         if not result.status.ok:

@@ -18,10 +18,12 @@ import math
 
 from ltlfleet.coordination.crossing import reaches_crossing_first
 from ltlfleet.coordination.people import crossing_ahead
-from ltlfleet.geometry import MovingDisc, Point
+from ltlfleet.geometry import MovingDisc, Point, point_segment_distance
 from ltlfleet.runtime.strategies import AgentContext, Observation, SensedDisc
+from ltlfleet.runtime.strategies.comm_free_problem import extrapolate
 
-__all__ = ["LET_PASS_KEEP_M", "MOVING_MPS", "ROBOT_KEEP_M", "let_pass", "waits_for_me"]
+__all__ = ["LET_PASS_KEEP_M", "MOVING_MPS", "ROBOT_KEEP_M", "clear_of_way", "leaving", "let_pass",
+           "receding", "waits_for_me"]
 
 LET_PASS_KEEP_M = 0.35
 """A crossing person passes this far from the footprint at least, or the MPC drives."""
@@ -36,12 +38,18 @@ def let_pass(ctx: AgentContext, obs: Observation,
              tracked: tuple[tuple[SensedDisc, float], ...], target: int) -> bool:
     """Whether the robot waits, aimed at region ``target``: something is sensed this tick,
     every disc sensed this tick crosses the way ahead without coming at the robot, each
-    robot among them reaches the crossing first, and no robot is only held in view."""
+    robot among them reaches the crossing first or has passed it and drives away, and so
+    would every robot only held in view, where it is extrapolated to."""
     now = tuple(d for d, seen in tracked if seen == obs.time_s)
-    if not now or any(d.kind == "robot" for d, seen in tracked if seen < obs.time_s):
+    if not now:
         return False
     here, goal = obs.pose.point, ctx.centres[target]
     r = ctx.footprint_radius_m
+    for d, seen in tracked:
+        if d.kind == "robot" and seen < obs.time_s:
+            way_m = r + d.radius_m + ctx.mpc.clearance_m
+            if not leaving(ctx, here, goal, extrapolate(d, seen, obs.time_s).disc, way_m):
+                return False
     speed = obs.last_command.v_mps
     speed = speed if speed >= MOVING_MPS else ctx.bounds.v_max_mps
     for d in now:
@@ -51,9 +59,28 @@ def let_pass(ctx: AgentContext, obs: Observation,
                                   keep_m=r + d.radius_m + LET_PASS_KEEP_M,
                                   horizon_s=ctx.mpc.horizon_s):
                 return False
-        elif not _waits_for(ctx, (here, goal, speed, ctx.name), d.disc, d.name, way_m):
+        elif not (_waits_for(ctx, (here, goal, speed, ctx.name), d.disc, d.name, way_m)
+                  or leaving(ctx, here, goal, d.disc, way_m)):
             return False
     return True
+
+
+def clear_of_way(ctx: AgentContext, here: Point, goal: Point, other: SensedDisc) -> bool:
+    """Whether robot ``other`` stands (slower than :data:`MOVING_MPS`) clear of the way
+    from ``here`` to ``goal``: its footprint, grown by the clearance, stays
+    :data:`ROBOT_KEEP_M` off the line the robot's own footprint sweeps. It blocks nothing,
+    so it is not passed by the right-hand rule (which would aim a passing distance beside
+    it and back the robot off first)."""
+    way_m = ctx.footprint_radius_m + other.radius_m + ctx.mpc.clearance_m
+    return (math.hypot(other.vx_mps, other.vy_mps) < MOVING_MPS
+            and point_segment_distance(other.position, here, goal) >= way_m + ROBOT_KEEP_M)
+
+
+def receding(here: Point, other: MovingDisc) -> bool:
+    """Whether ``other`` drives away from ``here`` (at :data:`MOVING_MPS` at least)."""
+    rx, ry = other.x_m - here.x_m, other.y_m - here.y_m
+    return (math.hypot(other.vx_mps, other.vy_mps) >= MOVING_MPS
+            and other.vx_mps * rx + other.vy_mps * ry > 0.0)
 
 
 def waits_for_me(ctx: AgentContext, obs: Observation, d: SensedDisc) -> bool:
@@ -71,6 +98,16 @@ def waits_for_me(ctx: AgentContext, obs: Observation, d: SensedDisc) -> bool:
                     mine * math.cos(th), mine * math.sin(th))
     way_m = d.radius_m + ctx.footprint_radius_m + ctx.mpc.clearance_m
     return _waits_for(ctx, (d.position, goal, speed, d.name), me, ctx.name, way_m)
+
+
+def leaving(ctx: AgentContext, here: Point, goal: Point, other: MovingDisc,
+             way_m: float) -> bool:
+    """Whether robot ``other`` drives away from ``here`` across the way to ``goal``,
+    never coming within :data:`ROBOT_KEEP_M` of the footprint: the way is clear once it
+    has gone, sooner than a back-off and a return would take."""
+    return (receding(here, other)
+            and crossing_ahead(here, goal, other, way_m=way_m, keep_m=way_m + ROBOT_KEEP_M,
+                               horizon_s=ctx.mpc.horizon_s))
 
 
 def _waits_for(ctx: AgentContext, robot: tuple[Point, Point, float, str], other: MovingDisc,

@@ -64,7 +64,8 @@ class MpcParams(_Frozen):
         0.75, ge=0, description="the same for sensed robots (they run the same shield)"
     )
     crossing_influence_m: float = Field(
-        0.25, ge=0, description="comm-free: the same for a robot that waits at a crossing"
+        0.25, ge=0,
+        description="comm-free: the same for a robot waiting, leaving or clear of the way",
     )
     smoothing_m: float = Field(0.05, gt=0, description="log-sum-exp length for polygon corners")
     clearance_m: float = Field(0.05, ge=0, description="extra margin added to obstacle radii")

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from ltlfleet.coordination.crossing import reaches_crossing_first
+from ltlfleet.coordination.crossing import MIN_CROSSING_SIN, reaches_crossing_first
 from ltlfleet.coordination.people import crossing_ahead
 from ltlfleet.geometry import MovingDisc, Point, point_segment_distance
 from ltlfleet.runtime.strategies import AgentContext, Observation, SensedDisc
@@ -101,11 +101,16 @@ def waits_for_me(ctx: AgentContext, obs: Observation, d: SensedDisc) -> bool:
 
 
 def leaving(ctx: AgentContext, here: Point, goal: Point, other: MovingDisc,
-             way_m: float) -> bool:
-    """Whether robot ``other`` drives away from ``here`` across the way to ``goal``,
+            way_m: float) -> bool:
+    """Whether robot ``other`` drives away from ``here`` across the way to ``goal`` (at
+    least :data:`~ltlfleet.coordination.crossing.MIN_CROSSING_SIN` off its direction),
     never coming within :data:`ROBOT_KEEP_M` of the footprint: the way is clear once it
-    has gone, sooner than a back-off and a return would take."""
-    return (receding(here, other)
+    has gone, sooner than a back-off and a return would take. A robot driving on along
+    the way is followed by the MPC instead."""
+    ux, uy = goal.x_m - here.x_m, goal.y_m - here.y_m
+    sin = abs(ux * other.vy_mps - uy * other.vx_mps) / max(
+        math.hypot(ux, uy) * math.hypot(other.vx_mps, other.vy_mps), 1e-12)
+    return (receding(here, other) and sin >= MIN_CROSSING_SIN
             and crossing_ahead(here, goal, other, way_m=way_m, keep_m=way_m + ROBOT_KEEP_M,
                                horizon_s=ctx.mpc.horizon_s))
 

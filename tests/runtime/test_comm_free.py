@@ -298,3 +298,30 @@ def test_a_retreat_that_enters_no_region_of_its_route_for_wait_s_is_given_up() -
     assert to == 3
     s4, to = retreat_target(None, Obs(20.0 + WAIT_S + 0.1, 2), s3)  # type: ignore[arg-type]
     assert to is None and not s4.retreating  # stuck on the way (before: backing off forever)
+
+
+# Two adjacent goals, and a robot parked beside their shared edge so the MPC drives.
+SHUTTLE = """
+name: shuttle
+workspace:
+  grid: {rows: 2, cols: 3, cell_m: 1.0}
+robots:
+  - name: a
+    start: {x_m: 0.5, y_m: 0.5, theta_rad: 0.0}
+    task: "[]<> R1 && []<> R2"
+  - name: b
+    start: {x_m: 1.2, y_m: 1.2, theta_rad: 0.0}
+    task: "[]<> R5"
+strategy: comm-free
+duration_s: 60
+seed: 0
+"""
+
+
+def test_the_mpc_does_not_shuttle_across_the_edge_of_two_goals() -> None:
+    """Before, the MPC crossed R1's and R2's shared edge back every tick, each crossing a
+    visit: 66 "cycles" in 60 s. Now it drives 0.25 m into a region before it heads back."""
+    res = run_scenario(parse_scenario_text(SHUTTLE))
+    a = res.stats[0]
+    assert 2 <= a.suffix_cycles <= 15
+    assert res.collisions == 0

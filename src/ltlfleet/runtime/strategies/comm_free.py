@@ -53,7 +53,7 @@ from ltlfleet.control.nominal import (
 from ltlfleet.coordination.motion import detour_point, trap_stop, wall_stop
 from ltlfleet.coordination.standoff import cut_regions
 from ltlfleet.dynamics import Command
-from ltlfleet.geometry import Point, Pose
+from ltlfleet.geometry import Point, Pose, distance_point_shape
 from ltlfleet.planning import Plan, avoid_regions
 from ltlfleet.runtime.strategies import (
     AgentContext,
@@ -92,6 +92,7 @@ __all__ = ["CommFreeMemory", "CommFreeStrategy", "make", "mpc_problem_for", "sta
 
 DETOUR_MARGIN_M = 0.03  # clearance asked of the straight line to the next waypoint
 STILL_MPS, STILL_RADPS = 0.02, 0.05  # a command this small stands still
+DEEPER_M = 0.25  # how far into a region before the MPC heads back where it came from
 
 
 @dataclass(frozen=True, slots=True)
@@ -193,14 +194,16 @@ class CommFreeStrategy:
             mem = replace(mem, active=False, warm=None, last=None, tracked=tracked,
                           passing=mem.passing - let)  # they drive on: extrapolate them
             return Decision(Command(0.0, turn), mem, plan, tuple(events))
-        return self._drive(ctx, obs, mem, tracked, target, plan, events)
+        aim = _deeper(ctx, obs, progress) if target == progress.target else None
+        return self._drive(ctx, obs, mem, tracked, target, plan, events, aim)
 
     def _drive(
         self, ctx: AgentContext, obs: Observation, memory: CommFreeMemory,
         tracked: tuple[tuple[SensedDisc, float], ...], target: int, plan: Plan | None,
-        events: list[Event],
+        events: list[Event], aim: Point | None = None,
     ) -> Decision[CommFreeMemory]:
-        """The MPC towards region ``target`` around the tracked discs, then the guard."""
+        """The MPC towards region ``target`` (tracking ``aim`` instead, if given) around the
+        tracked discs, then the guard."""
         activations = memory.activations
         if not memory.active:
             activations += 1
@@ -227,8 +230,8 @@ class CommFreeStrategy:
                            ctx.centres[target], footprint_m=ctx.footprint_radius_m,
                            margin_m=DETOUR_MARGIN_M)
         problem = mpc_problem_for(ctx, obs, target, discs=discs, max_sensed=lay.max_obstacles,
-                                  max_static=lay.max_static, max_traps=lay.max_traps, goal=via,
-                                  beside=beside)
+                                  max_static=lay.max_static, max_traps=lay.max_traps,
+                                  goal=via or aim, beside=beside)
         result = solver.solve(obs.pose, problem, memory.warm if memory.active else None)
         failures = memory.failures
         if not result.status.ok:
@@ -249,6 +252,25 @@ class CommFreeStrategy:
                         dt_s=ctx.dt_s)
         traps = avoid_regions(ctx.task, obs.buchi, obs.region) if obs.buchi else frozenset()
         return trap_stop(ctx.workspace, obs.pose, cmd, traps, dt_s=ctx.dt_s)
+
+
+def _deeper(ctx: AgentContext, obs: Observation, progress: PlanProgress) -> Point | None:
+    """The centre of the region the robot is in, while the plan sends it back to the region
+    it came from and it is within :data:`DEEPER_M` of that region.
+
+    The MPC drives both ways: on the shared edge of two regions the plan alternates
+    between, it crossed the edge back every tick, each crossing a visit (eval
+    ``corridor-0054`` of seed 17: 616 "cycles" in 180 s at +-0.35 m/s, the neighbour that
+    needed the edge locked beside it). The nominal controller first drives to the
+    centre of each region it enters; here the MPC goes :data:`DEEPER_M` in before it
+    turns back, which bounds a visit's cost whatever stands at the centre.
+    """
+    if obs.region is None or progress.previous != progress.target or obs.region != progress.last:
+        return None
+    back = ctx.workspace.regions[progress.target].shape
+    if distance_point_shape(obs.pose.point, back) >= DEEPER_M:
+        return None
+    return ctx.centres[obs.region]
 
 
 def _still_passing(obs: Observation, memory: CommFreeMemory) -> frozenset[str]:

@@ -101,7 +101,7 @@ def pack_parameters(
     """The parameter vector for one solve; raises SolverError if a slot count is exceeded.
 
     ``influence_m`` (people) and ``robot_influence_m`` (discs listed in
-    ``problem.robots``) and ``crossing_influence_m`` (``problem.waiting``) set where each
+    ``problem.robots``) and ``crossing_influence_m`` (``problem.beside``) set where each
     disc's 1/dist penalty is cut off (0: never).
     """
     k = layout.max_planes
@@ -130,7 +130,7 @@ def pack_parameters(
         )
     for j, d in enumerate(problem.moving):
         radius = d.radius_m + problem.robot_radius_m + clearance_m
-        reach = (crossing_influence_m if j in problem.waiting
+        reach = (crossing_influence_m if j in problem.beside
                  else robot_influence_m if j in problem.robots else influence_m)
         p += [d.x_m, d.y_m, d.vx_mps, d.vy_mps, radius, 1.0, _cut(reach)]
     for i in range(layout.max_obstacles - len(problem.moving)):

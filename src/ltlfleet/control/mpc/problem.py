@@ -37,8 +37,9 @@ class MpcProblem:
     obstacles (discs and shapes), so distances are measured from the robot's centre.
     ``robots`` lists the discs whose 1/dist penalty vanishes at ``robot_influence_m``
     instead of ``influence_m`` (comm-free: the sensed robots not in the way to the
-    target; docs/mpc.md, cost), ``waiting`` those cut off at ``crossing_influence_m``
-    (comm-free: robots that wait for this one to cross first).
+    target; docs/mpc.md, cost), ``beside`` those cut off at ``crossing_influence_m``
+    instead (comm-free: robots beside the way, which wait for this one, drive away or
+    stand clear of it).
     """
 
     target: Point
@@ -49,7 +50,7 @@ class MpcProblem:
     workspace: Box | None = None
     robot_radius_m: float = 0.0
     robots: frozenset[int] = frozenset()  # indices into ``moving`` of the sensed robots
-    waiting: frozenset[int] = frozenset()  # indices into ``moving``, before ``robots``
+    beside: frozenset[int] = frozenset()  # indices into ``moving``; overrides ``robots``
 
 
 @dataclass(frozen=True, slots=True)

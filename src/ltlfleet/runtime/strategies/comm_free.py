@@ -226,9 +226,8 @@ class CommFreeStrategy:
         passing = discs_in_the_way(ctx, obs.pose, target, discs) - beside
         solver = self.solver_for(len(discs))
         lay = solver.layout
-        via = detour_point(ctx.workspace, obs.pose.point, obs.region, target,
-                           ctx.centres[target], footprint_m=ctx.footprint_radius_m,
-                           margin_m=DETOUR_MARGIN_M)
+        via = detour_point(ctx.workspace, obs.pose.point, obs.region, target, goal,
+                           footprint_m=ctx.footprint_radius_m, margin_m=DETOUR_MARGIN_M)
         problem = mpc_problem_for(ctx, obs, target, discs=discs, max_sensed=lay.max_obstacles,
                                   max_static=lay.max_static, max_traps=lay.max_traps,
                                   goal=via or aim, beside=beside)

@@ -69,9 +69,9 @@ def mpc_problem_for(
     reach within the horizon (plus a metre) fill the solver's fixed slots. ``discs``
     replaces the sensed robots and people (e.g. with recently lost ones added); ``goal``
     replaces the centre of X_des as the tracked point (a detour through a shared edge),
-    without the terminal condition. The robots named in ``beside`` wait beside the way at
-    a crossing: they are not passed by the right-hand rule, and their penalty is cut off
-    at ``crossing_influence_m``.
+    without the terminal condition. The robots named in ``beside`` (waiting for this one at
+    a crossing, driving away from it, standing clear of its way) are not passed by the
+    right-hand rule, and their penalty is cut off at ``crossing_influence_m``.
     """
     p = obs.pose.point
     reach = ctx.bounds.v_max_mps * ctx.mpc.horizon_s + 1.0
@@ -100,7 +100,7 @@ def mpc_problem_for(
         robots=frozenset(j for j, d in enumerate(sensed[:max_sensed]) if d.kind == "robot"
                          and in_the_way(obs.pose, ctx.centres[target], (d.disc,),
                                         passing_rule(ctx)) is None),  # beside: less berth
-        waiting=frozenset(j for j, d in enumerate(sensed[:max_sensed]) if d.name in beside),
+        beside=frozenset(j for j, d in enumerate(sensed[:max_sensed]) if d.name in beside),
     )
 
 

@@ -71,6 +71,29 @@ def test_never_enters_the_trap_region_next_door() -> None:
     assert m.workspace.region_index_at(nxt.point) == 0
 
 
+def test_while_a_person_drives_it_keeps_the_mic_margin_off_trap_regions() -> None:
+    """With ``trap_floor_m`` (the MIC's d_s, passed on human-driven ticks) the shield lets
+    the robot no nearer to R2 than that; without it, up to R2. Evading a body that closes
+    in, it may use the margin, but never enters R2."""
+    from dataclasses import replace
+
+    m = make_map()
+    x = start(m, Pose(0.80, 0.5, 0.0))  # 0.20 m from R2, heading at it
+    free = shield(m, x, Command(0.35, 0.0))
+    assert free.action == "pass"
+    held = shield(m, replace(x, trap_floor_m=0.25), Command(0.35, 0.0))
+    assert held.action == "limit" and "trap region" in held.reason
+    nxt = step_unicycle(x.pose, held.command, dt_s=DT, params=m.bounds)
+    r2 = m.workspace.regions[1].shape
+    assert distance_point_shape(nxt.point, r2) >= distance_point_shape(x.pose.point, r2) - 1e-9
+    walker = (MovingDisc(0.8, 1.4, 0.25, 0.0, -0.5),)  # heading straight at it
+    ev = shield(m, replace(start(m, Pose(0.80, 0.5, 0.0), walker), trap_floor_m=0.25),
+                Command(0.0, 0.0))
+    assert ev.action == "evade"
+    nxt = step_unicycle(x.pose, ev.command, dt_s=DT, params=m.bounds)
+    assert m.workspace.region_index_at(nxt.point) == 0
+
+
 def test_the_region_it_is_in_is_not_a_trap_for_it() -> None:
     m = make_map()
     b = m.task.initial_buchi(1)  # pretend it is (already) in R2: staying there is allowed

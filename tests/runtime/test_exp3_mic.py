@@ -1,7 +1,9 @@
 """exp3 (the paper's human-in-the-loop experiment) and its trap variant, in closed loop.
 
-Zero collisions and trap entries; the driven robot is marked human-driven exactly while
-the person holds it; after the handback every robot still visits both regions of its
+Zero collisions and trap entries in exp3; in the trap variant, zero at-fault, robot and
+obstacle contacts and trap entries (its driver pushes rosie1 at the walking operator, who
+may walk into it: docs/mic.md, assumption 3). The driven robot is marked human-driven
+exactly while the person holds it; after the handback every robot still visits both regions of its
 ``[]<> a && []<> b`` task, i.e. completes a suffix cycle. Slow (the MPC drives): ~30 s.
 """
 
@@ -48,10 +50,14 @@ def test_goal_filter_matches_whole_atoms() -> None:
     assert goal_atoms("[]<> R16 && [] ! R1", {"R1", "R16"}) == {"R16"}
 
 
-def _check(run: Any) -> RunResult:
+def _check(run: Any, *, passive_person_contacts: bool = False) -> RunResult:
     sc, res = run.scenario, run.result
-    assert res.collisions == 0
-    assert all(s.trap_entries == 0 and s.collisions == 0 for s in res.stats)
+    totals = res.collision_totals
+    assert totals.at_fault == 0 and all(s.trap_entries == 0 for s in res.stats)
+    if passive_person_contacts:
+        assert dict(totals.by_kind)["robot"] == 0 and dict(totals.by_kind)["obstacle"] == 0
+    else:
+        assert res.collisions == 0 and all(s.collisions == 0 for s in res.stats)
     driven = res.trace.human_driven
     names = [r.name for r in sc.robots]
     i = names.index("rosie1")
@@ -89,10 +95,13 @@ def test_exp3_is_safe_and_every_task_goes_on_after_the_takeover(paper_runs: Any)
 @pytest.mark.slow
 def test_exp3_trap_variant_never_enters_the_forbidden_cell(paper_runs: Any) -> None:
     assert load_scenario(TRAP_VARIANT).duration_s == 200.0
-    res = _check(paper_runs("exp3_trap"))
+    res = _check(paper_runs("exp3_trap"), passive_person_contacts=True)
     r16 = res.model.workspace.regions[res.model.workspace.index_of("R16")].shape
     names = [r.name for r in res.model.robots]
     xy = res.trace.robots[:, names.index("rosie1"), :2]
-    gap = min(distance_point_shape(Point(float(x), float(y)), r16) for x, y in xy)
-    assert gap >= 0.15 - 1e-6
-    assert np.isfinite(gap)
+    gaps = np.array([distance_point_shape(Point(float(x), float(y)), r16) for x, y in xy])
+    assert gaps.min() > 0.0  # never in R16
+    # d_s (0.15 m) off R16, except while the operator is within rosie1's sensing radius:
+    # the shield may then use the margin to get out of their way (docs/mic.md)
+    near = np.hypot(*(res.trace.people[:, 0, :] - xy).T) < 0.8
+    assert (gaps[~near] >= 0.15 - 1e-6).all()

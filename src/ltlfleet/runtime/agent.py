@@ -257,21 +257,28 @@ class Agent:
                 events.append(Event("replan"))
         for out in decision.outgoing:
             self.bus.publish(topic_for(self.ctx.name, out.channel), out.payload)
-        command = self._shielded(pose, detections, decision.command, events)
+        command = self._shielded(pose, detections, decision.command, events,
+                                 human_driven=decision.human_driven)
         command = Command() if self._lost else command  # lost: stopped for good
         self.last_command = command
         return self._stamped(time_s, command, events, decision.human_driven, replanned)
 
     def _shielded(
-        self, pose: Pose, detections: Detections, command: Command, events: list[Event]
+        self, pose: Pose, detections: Detections, command: Command, events: list[Event], *,
+        human_driven: bool = False,
     ) -> Command:
-        """The command after the safety shield; an event when an intervention starts."""
+        """The command after the safety shield; an event when an intervention starts.
+
+        While a person drives, the shield keeps the mixed-initiative controller's d_s
+        from the trap regions too (an evasion pushed the driven robot of
+        ``human_in_the_loop_trap.yaml`` to 2 mm from its forbidden cell)."""
         if self.shield is None:
             return command
         discs = tuple(d.disc for d in detections.robots + detections.people)
         robots = frozenset(range(len(detections.robots)))
+        floor = self.ctx.mic.safety_distance_m if human_driven else 0.0
         x = ShieldInput(pose, self.last_command, self.region, self.buchi, discs, robots,
-                        self.shield_action == "evade")  # fmt: skip
+                        self.shield_action == "evade", floor)  # fmt: skip
         res: ShieldResult = shield(self.shield, x, command)
         if res.action != "pass":
             self.shield_interventions += 1

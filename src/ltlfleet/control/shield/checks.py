@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     from ltlfleet.planning import Task
     from ltlfleet.world import Workspace
 
-__all__ = ["RULES", "first_violation", "rollout_rows", "trap_entry", "violations"]
+__all__ = ["RULES", "first_violation", "near_traps", "rollout_rows", "trap_entry", "violations"]
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -76,6 +76,17 @@ def violations(
         bad = _at_fault(pts, discs, radius_m, reach_per_tick_m)
         out[bad & (out == 0)] = 4
     return out
+
+
+def near_traps(xy: FloatArray, traps: ShapeSet, floor_m: float) -> npt.NDArray[np.bool_]:
+    """Per rollout (rows of ``xy``, shape (C, T+1, 2)): whether the centre comes nearer
+    than ``floor_m`` to a trap region and nearer than it already was (rule 3 with a
+    margin, the mixed-initiative controller's d_s while a person drives)."""
+    if traps.empty:
+        return np.zeros(xy.shape[0], dtype=np.bool_)
+    c, t1 = xy.shape[0], xy.shape[1]
+    d = traps.distances(xy.reshape(-1, 2)).reshape(c, t1)
+    return np.asarray(((d[:, 1:] < floor_m) & (d[:, 1:] < d[:, :-1] - _TOL)).any(axis=1))
 
 
 def _at_fault(

@@ -39,13 +39,19 @@ interventions into ``shield`` events).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import numpy.typing as npt
 
-from ltlfleet.control.shield.checks import first_violation, rollout_rows, violations
+from ltlfleet.control.shield.checks import (
+    RULES,
+    first_violation,
+    near_traps,
+    rollout_rows,
+    violations,
+)
 from ltlfleet.control.shield.rollout import arcs, rollouts
 from ltlfleet.dynamics import (
     Command,
@@ -134,6 +140,8 @@ class ShieldInput:
     discs: tuple[MovingDisc, ...] = ()
     robots: frozenset[int] = frozenset()  # indices into discs of the bodies that are robots
     evading: bool = False  # the shield evaded last tick (the evasion carries on, hysteresis)
+    trap_floor_m: float = 0.0  # keep the centre this far off trap regions (MIC's d_s),
+    # except while evading a body
 
 
 @dataclass(frozen=True, slots=True)
@@ -191,6 +199,8 @@ def shield(m: ShieldMap, x: ShieldInput, proposed: Command) -> ShieldResult:
         threat = bool(gap[0] < (m.params.evade_margin_m if x.evading else 0.0))
     if why is None and not threat:
         return ShieldResult(prop, "pass")
+    if threat:  # out of a body's way the trap margin may be used (never a trap region)
+        x = replace(x, trap_floor_m=0.0)
     cands, order = _ranked(m, x, prop, evade=threat)
     rules = _violations(m, x, cands)
     for k in order:
@@ -209,8 +219,14 @@ def shield(m: ShieldMap, x: ShieldInput, proposed: Command) -> ShieldResult:
 
 def _why_not(m: ShieldMap, x: ShieldInput, cmd: Command) -> str | None:
     """Why ``cmd`` is not admissible (exact, on the simulator's step), or None."""
+    rows = rollout_rows(x.pose, cmd, m.bounds, m.dt_s)
+    if x.trap_floor_m > 0.0 and near_traps(
+        np.array([r[0:2] for r in rows])[None], m.avoid_shapes(x.buchi, x.region),
+        x.trap_floor_m,
+    )[0]:
+        return RULES[3]
     return first_violation(
-        rollout_rows(x.pose, cmd, m.bounds, m.dt_s),
+        rows,
         static=m.static,
         task=m.task,
         workspace=m.workspace,
@@ -224,16 +240,21 @@ def _why_not(m: ShieldMap, x: ShieldInput, cmd: Command) -> str | None:
 
 
 def _violations(m: ShieldMap, x: ShieldInput, first: FloatArray) -> npt.NDArray[np.int64]:
-    return violations(
-        rollouts(x.pose, first, m.bounds, m.dt_s),
+    pts = rollouts(x.pose, first, m.bounds, m.dt_s)
+    traps = m.avoid_shapes(x.buchi, x.region)
+    out = violations(
+        pts,
         static=m.static,
-        traps=m.avoid_shapes(x.buchi, x.region),
+        traps=traps,
         workspace=m.workspace,
         floor_m=m.radius_m + m.params.obstacle_margin_m,
         radius_m=m.radius_m,
         discs=x.discs,
         reach_per_tick_m=m.params.others_speed_max_mps * m.dt_s,
     )
+    if x.trap_floor_m > 0.0:
+        out[near_traps(pts[:, :, 0:2], traps, x.trap_floor_m) & (out == 0)] = 3
+    return out
 
 
 def _ranked(

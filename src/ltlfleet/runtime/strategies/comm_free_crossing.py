@@ -15,6 +15,7 @@ controller makes in 3 s.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from ltlfleet.coordination.crossing import MIN_CROSSING_SIN, reaches_crossing_first
 from ltlfleet.coordination.people import crossing_ahead
@@ -32,6 +33,15 @@ ROBOT_KEEP_M = 0.1
 MOVING_MPS = 0.1
 """A robot slower than this is not crossing anyone's way; a robot that drives slower
 than this (turning on the spot, say) counts as setting off at full speed."""
+
+
+class _Way(NamedTuple):
+    """A robot's way for the next few seconds: from ``here`` to ``goal`` at ``speed_mps``."""
+
+    here: Point
+    goal: Point
+    speed_mps: float
+    name: str
 
 
 def let_pass(ctx: AgentContext, obs: Observation,
@@ -59,7 +69,7 @@ def let_pass(ctx: AgentContext, obs: Observation,
                                   keep_m=r + d.radius_m + LET_PASS_KEEP_M,
                                   horizon_s=ctx.mpc.horizon_s):
                 return False
-        elif not (_waits_for(ctx, (here, goal, speed, ctx.name), d.disc, d.name, way_m)
+        elif not (_waits_for(ctx, _Way(here, goal, speed, ctx.name), d.disc, d.name, way_m)
                   or leaving(ctx, here, goal, d.disc, way_m)):
             return False
     return True
@@ -97,7 +107,7 @@ def waits_for_me(ctx: AgentContext, obs: Observation, d: SensedDisc) -> bool:
     me = MovingDisc(obs.pose.x_m, obs.pose.y_m, ctx.footprint_radius_m,
                     mine * math.cos(th), mine * math.sin(th))
     way_m = d.radius_m + ctx.footprint_radius_m + ctx.mpc.clearance_m
-    return _waits_for(ctx, (d.position, goal, speed, d.name), me, ctx.name, way_m)
+    return _waits_for(ctx, _Way(d.position, goal, speed, d.name), me, ctx.name, way_m)
 
 
 def leaving(ctx: AgentContext, here: Point, goal: Point, other: MovingDisc,
@@ -115,11 +125,10 @@ def leaving(ctx: AgentContext, here: Point, goal: Point, other: MovingDisc,
                                horizon_s=ctx.mpc.horizon_s))
 
 
-def _waits_for(ctx: AgentContext, robot: tuple[Point, Point, float, str], other: MovingDisc,
-               other_name: str, way_m: float) -> bool:
-    """Whether ``robot`` (position, goal, speed, name) waits for robot ``other``: it
-    crosses the way ahead without coming within :data:`ROBOT_KEEP_M` of the footprint and
-    reaches the crossing first."""
+def _waits_for(ctx: AgentContext, robot: _Way, other: MovingDisc, other_name: str,
+               way_m: float) -> bool:
+    """Whether ``robot`` waits for robot ``other``: it crosses the way ahead without
+    coming within :data:`ROBOT_KEEP_M` of the footprint and reaches the crossing first."""
     here, goal, speed, name = robot
     way = (goal.x_m - here.x_m, goal.y_m - here.y_m)
     there = Point(other.x_m, other.y_m)

@@ -12,7 +12,9 @@ one tick without an acceleration bound) -- at every point
    shapes and blocked regions), or does not get closer to them than it already is;
 2. keeps the centre inside the workspace bounds, or does not get further out;
 3. enters no region of :func:`ltlfleet.planning.avoid_regions` for the Büchi set and
-   region tracked along the rollout (the one trap rule of shield, MPC and MIC);
+   region tracked along the rollout (the one trap rule of shield, MPC and MIC); while a
+   person drives, keeps the centre ``trap_floor_m`` (the MIC's d_s) off those regions
+   too, or does not get closer, except while evading a body;
 4. is never *at fault* against a sensed robot or person that might be touching it
    then: body j may be anywhere within ``others_speed_max_mps * t`` of where it was
    sensed; wherever it is, the robot's own velocity must not close on it (for the

@@ -63,9 +63,8 @@ from ltlfleet.runtime.strategies import (
     SensedDisc,
 )
 from ltlfleet.runtime.strategies.comm_free_crossing import (
-    clear_of_way,
+    beside_the_way,
     let_pass,
-    receding,
     waits_for_me,
 )
 from ltlfleet.runtime.strategies.comm_free_problem import (
@@ -218,11 +217,8 @@ class CommFreeStrategy:
                         obs.time_s, 0.0 if d.name in memory.passing else math.inf)
             for d, seen in tracked
         )
-        # Robots that wait for this one, drive away from it or stand clear of its way are
-        # not passed, and kept a smaller berth from (docs/mpc.md, crossings).
         goal = ctx.centres[target]
-        beside = waiting | {d.name for d in discs if d.kind == "robot" and (
-            receding(obs.pose.point, d.disc) or clear_of_way(ctx, obs.pose.point, goal, d))}
+        beside = beside_the_way(ctx, obs, discs, goal, waiting)  # docs/mpc.md, crossings
         passing = discs_in_the_way(ctx, obs.pose, target, discs) - beside
         solver = self.solver_for(len(discs))
         lay = solver.layout

@@ -23,8 +23,8 @@ from ltlfleet.geometry import MovingDisc, Point, point_segment_distance
 from ltlfleet.runtime.strategies import AgentContext, Observation, SensedDisc
 from ltlfleet.runtime.strategies.comm_free_problem import extrapolate
 
-__all__ = ["LET_PASS_KEEP_M", "MOVING_MPS", "ROBOT_KEEP_M", "clear_of_way", "leaving", "let_pass",
-           "receding", "waits_for_me"]
+__all__ = ["LET_PASS_KEEP_M", "MOVING_MPS", "ROBOT_KEEP_M", "beside_the_way", "clear_of_way",
+           "leaving", "let_pass", "receding", "waits_for_me"]
 
 LET_PASS_KEEP_M = 0.35
 """A crossing person passes this far from the footprint at least, or the MPC drives."""
@@ -54,19 +54,18 @@ def let_pass(ctx: AgentContext, obs: Observation,
     if not now:
         return False
     here, goal = obs.pose.point, ctx.centres[target]
-    r = ctx.footprint_radius_m
     for d, seen in tracked:
         if d.kind == "robot" and seen < obs.time_s:
-            way_m = r + d.radius_m + ctx.mpc.clearance_m
+            way_m = _way_m(ctx, d.radius_m)
             if not leaving(ctx, here, goal, extrapolate(d, seen, obs.time_s).disc, way_m):
                 return False
     speed = obs.last_command.v_mps
     speed = speed if speed >= MOVING_MPS else ctx.bounds.v_max_mps
     for d in now:
-        way_m = r + d.radius_m + ctx.mpc.clearance_m
+        way_m = _way_m(ctx, d.radius_m)
         if d.kind == "person":
             if not crossing_ahead(here, goal, d.disc, way_m=way_m,
-                                  keep_m=r + d.radius_m + LET_PASS_KEEP_M,
+                                  keep_m=ctx.footprint_radius_m + d.radius_m + LET_PASS_KEEP_M,
                                   horizon_s=ctx.mpc.horizon_s):
                 return False
         elif not (_waits_for(ctx, _Way(here, goal, speed, ctx.name), d.disc, d.name, way_m)
@@ -75,15 +74,33 @@ def let_pass(ctx: AgentContext, obs: Observation,
     return True
 
 
+def beside_the_way(ctx: AgentContext, obs: Observation,
+                   discs: tuple[SensedDisc, ...], goal: Point,
+                   waiting: frozenset[str]) -> frozenset[str]:
+    """The robots among ``discs`` beside the way to ``goal`` rather than on it: those in
+    ``waiting`` (:func:`waits_for_me`), those that drive away from this robot and those
+    that stand clear of its way (:func:`clear_of_way`). The MPC does not pass them by the
+    right-hand rule and keeps the smaller berth ``crossing_influence_m`` from them."""
+    here = obs.pose.point
+    return waiting | {d.name for d in discs if d.kind == "robot" and (
+        receding(here, d.disc) or clear_of_way(ctx, here, goal, d))}
+
+
 def clear_of_way(ctx: AgentContext, here: Point, goal: Point, other: SensedDisc) -> bool:
     """Whether robot ``other`` stands (slower than :data:`MOVING_MPS`) clear of the way
     from ``here`` to ``goal``: its footprint, grown by the clearance, stays
     :data:`ROBOT_KEEP_M` off the line the robot's own footprint sweeps. It blocks nothing,
     so it is not passed by the right-hand rule (which would aim a passing distance beside
     it and back the robot off first)."""
-    way_m = ctx.footprint_radius_m + other.radius_m + ctx.mpc.clearance_m
     return (math.hypot(other.vx_mps, other.vy_mps) < MOVING_MPS
-            and point_segment_distance(other.position, here, goal) >= way_m + ROBOT_KEEP_M)
+            and point_segment_distance(other.position, here, goal)
+            >= _way_m(ctx, other.radius_m) + ROBOT_KEEP_M)
+
+
+def _way_m(ctx: AgentContext, radius_m: float) -> float:
+    """How near the way a body of ``radius_m`` comes before it is on it: the two radii
+    plus the MPC's clearance (centre to centre)."""
+    return ctx.footprint_radius_m + radius_m + ctx.mpc.clearance_m
 
 
 def receding(here: Point, other: MovingDisc) -> bool:
@@ -106,8 +123,8 @@ def waits_for_me(ctx: AgentContext, obs: Observation, d: SensedDisc) -> bool:
     th = obs.pose.theta_rad
     me = MovingDisc(obs.pose.x_m, obs.pose.y_m, ctx.footprint_radius_m,
                     mine * math.cos(th), mine * math.sin(th))
-    way_m = d.radius_m + ctx.footprint_radius_m + ctx.mpc.clearance_m
-    return _waits_for(ctx, _Way(d.position, goal, speed, d.name), me, ctx.name, way_m)
+    return _waits_for(ctx, _Way(d.position, goal, speed, d.name), me, ctx.name,
+                      _way_m(ctx, d.radius_m))
 
 
 def leaving(ctx: AgentContext, here: Point, goal: Point, other: MovingDisc,

@@ -59,9 +59,7 @@ def violations(
     c, t1 = pts.shape[0], pts.shape[1]
     flat = pts[:, :, 0:2].reshape(-1, 2)
     out = np.zeros(c, dtype=np.int64)
-    d = static.distances(flat).reshape(c, t1)
-    bad = ((d[:, 1:] < floor_m) & (d[:, 1:] < d[:, :-1] - _TOL)).any(axis=1)
-    out[bad] = 1
+    out[_approaches(static.distances(flat).reshape(c, t1), floor_m)] = 1
     b = workspace.bounds
     x, y = pts[:, :, 0], pts[:, :, 1]
     beyond = np.maximum(
@@ -84,8 +82,13 @@ def near_traps(xy: FloatArray, traps: ShapeSet, floor_m: float) -> npt.NDArray[n
     margin, the mixed-initiative controller's d_s while a person drives)."""
     if traps.empty:
         return np.zeros(xy.shape[0], dtype=np.bool_)
-    c, t1 = xy.shape[0], xy.shape[1]
-    d = traps.distances(xy.reshape(-1, 2)).reshape(c, t1)
+    return _approaches(traps.distances(xy.reshape(-1, 2)).reshape(xy.shape[0], xy.shape[1]),
+                       floor_m)
+
+
+def _approaches(d: FloatArray, floor_m: float) -> npt.NDArray[np.bool_]:
+    """Per row of distances along a rollout (C, T+1): whether it comes nearer than
+    ``floor_m`` at some step and nearer than at the step before."""
     return np.asarray(((d[:, 1:] < floor_m) & (d[:, 1:] < d[:, :-1] - _TOL)).any(axis=1))
 
 

@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pytest
 
+from ltlfleet.control.nominal import advance_progress, start_progress
+from ltlfleet.dynamics import Command
+from ltlfleet.geometry import Pose
 from ltlfleet.io.scenario import parse_scenario_text
 from ltlfleet.runtime.runner import RunResult
-from ltlfleet.runtime.setup import run_scenario
+from ltlfleet.runtime.setup import prepare, run_scenario
+from ltlfleet.runtime.strategies import Observation
+from ltlfleet.runtime.strategies.comm_free import DEEPER_M, _deeper
 
 CORRIDOR = """
 name: corridor-head-on
@@ -325,3 +331,29 @@ def test_the_mpc_does_not_shuttle_across_the_edge_of_two_goals() -> None:
     a = res.stats[0]
     assert 2 <= a.suffix_cycles <= 15
     assert res.collisions == 0
+
+
+def test_the_mpc_goes_deeper_once_per_entry_not_at_every_tick() -> None:
+    """In R2, sent back to R1: the MPC tracks R2's centre until the robot is 0.25 m from
+    R1, then heads back and is not sent in again until it next enters R2. Asked afresh at
+    every tick, the rule flipped at its threshold (in one tick, back the next: seed 31,
+    rooms-0044, two robots locked at +-0.35 m/s for 150 s)."""
+    prep = prepare(parse_scenario_text(SHUTTLE))
+    ctx, plan = prep.contexts[0], prep.plans[0]
+    r1, r2 = ctx.ts.names.index("R1"), ctx.ts.names.index("R2")
+    progress = advance_progress(start_progress(plan, r1), r2)
+    assert (progress.previous, progress.last, progress.target) == (r1, r2, r1)
+
+    def at(x_m: float) -> Observation:
+        return Observation(0.0, Pose(x_m, 0.5, 0.0), Command(), r2, frozenset({0}), progress,
+                           (), ())
+
+    edge_m = 1.0
+    aim, deep = _deeper(ctx, at(edge_m + DEEPER_M - 0.01), progress, None)
+    assert aim == ctx.centres[r2] and deep is None
+    aim, deep = _deeper(ctx, at(edge_m + DEEPER_M + 0.01), progress, deep)
+    assert aim is None and deep == r2
+    aim, deep = _deeper(ctx, at(edge_m + DEEPER_M - 0.01), progress, deep)
+    assert aim is None and deep == r2  # heading back: not sent in again
+    aim, deep = _deeper(ctx, replace(at(0.5), region=r1), progress, deep)
+    assert deep is None  # left R2: the next entry goes deeper again

@@ -110,6 +110,7 @@ class CommFreeMemory:
     passing: frozenset[str] = frozenset()
     standoff: Standoff = field(default_factory=Standoff)
     backing_to: int | None = None  # the target the MPC last drove to (see drive_to)
+    deep_in: int | None = None  # the region the robot has gone DEEPER_M into (_deeper)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -166,6 +167,8 @@ class CommFreeStrategy:
         target = progress.target
         standoff = update_stall(memory.standoff, target, obs.pose.point, ctx.centres[target],
                                 obs.time_s)  # runs on in nominal mode: backing off and
+        deeper, deep_in = _deeper(ctx, obs, progress, memory.deep_in)
+        memory = replace(memory, deep_in=deep_in)
         if not tracked:  # coming back at the edge of the sensing disc is no progress
             back = memory.backing_to if memory.backing_to == target else None
             mem = replace(memory, active=False, warm=None, last=None, nominal=base.memory,
@@ -193,7 +196,7 @@ class CommFreeStrategy:
             mem = replace(mem, active=False, warm=None, last=None, tracked=tracked,
                           passing=mem.passing - let)  # they drive on: extrapolate them
             return Decision(Command(0.0, turn), mem, plan, tuple(events))
-        aim = _deeper(ctx, obs, progress) if target == progress.target else None
+        aim = deeper if target == progress.target else None
         return self._drive(ctx, obs, mem, tracked, target, plan, events, aim)
 
     def _drive(
@@ -249,23 +252,33 @@ class CommFreeStrategy:
         return trap_stop(ctx.workspace, obs.pose, cmd, traps, dt_s=ctx.dt_s)
 
 
-def _deeper(ctx: AgentContext, obs: Observation, progress: PlanProgress) -> Point | None:
-    """The centre of the region the robot is in, while the plan sends it back to the region
-    it came from and it is within :data:`DEEPER_M` of that region.
+def _deeper(ctx: AgentContext, obs: Observation, progress: PlanProgress,
+            deep_in: int | None) -> tuple[Point | None, int | None]:
+    """The point for the MPC to track instead of the target (or None), and the new
+    ``deep_in``: the region the robot is in once it has been :data:`DEEPER_M` inside it
+    since it entered.
 
-    The MPC drives both ways: on the shared edge of two regions the plan alternates
-    between, it crossed the edge back every tick, each crossing a visit (eval
-    ``corridor-0054`` of seed 17: 616 "cycles" in 180 s at +-0.35 m/s, the neighbour that
-    needed the edge locked beside it). The nominal controller first drives to the
-    centre of each region it enters; here the MPC goes :data:`DEEPER_M` in before it
-    turns back, which bounds a visit's cost whatever stands at the centre.
+    While the plan sends the robot back to the region it came from, the MPC drives to
+    the centre of the region it is in until it is :data:`DEEPER_M` from the region it
+    came from, once per entry. The MPC drives both ways: on the shared edge of two
+    regions the plan alternates between, it crossed the edge back every tick, each
+    crossing a visit (eval ``corridor-0054`` of seed 17: 616 "cycles" in 180 s at
+    +-0.35 m/s). The nominal controller first drives to the centre of each region it
+    enters; going :data:`DEEPER_M` in bounds a visit's cost whatever stands at the centre.
+    Once per entry: asked again at every tick, the rule flipped at its threshold, in
+    for one tick and back for the next (seed 31, ``rooms-0044``: two robots locked at
+    +-0.35 m/s for 150 s).
     """
-    if obs.region is None or progress.previous != progress.target or obs.region != progress.last:
-        return None
+    region = obs.region
+    deep = deep_in if deep_in == region else None
+    if region is None or progress.previous != progress.target or region != progress.last:
+        return None, deep
+    if deep is not None:
+        return None, deep
     back = ctx.workspace.regions[progress.target].shape
     if distance_point_shape(obs.pose.point, back) >= DEEPER_M:
-        return None
-    return ctx.centres[obs.region]
+        return None, region
+    return ctx.centres[region], None
 
 
 def _still_passing(obs: Observation, memory: CommFreeMemory) -> frozenset[str]:

@@ -46,6 +46,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
+from ltlfleet.control.mpc.passing import in_the_way
 from ltlfleet.control.nominal import start_progress
 from ltlfleet.coordination.standoff import (
     my_side,
@@ -68,6 +69,7 @@ from ltlfleet.runtime.strategies.comm_free_meeting import (
     parked_in_the_way,
     update_meetings,
 )
+from ltlfleet.runtime.strategies.comm_free_problem import passing_rule
 
 __all__ = ["KEEP_LIMIT", "MEET_GAP_S", "PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Meeting",
            "Standoff", "Verdict", "meet", "resolve", "retreat_target", "update_stall"]
@@ -166,7 +168,9 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     if obs.region is None or not obs.buchi:
         return Verdict(s)
     stalled = obs.time_s - s.since_s >= STALL_S
-    other = (_nearest_robot(obs, held) if stalled
+    head_on = None if stalled else _head_on(ctx, obs, s)
+    stalled = stalled or head_on is not None
+    other = (head_on or _nearest_robot(obs, held) if stalled
              else blocked_by(s.meetings, obs, done_here(ctx, obs)))
     if other is None:
         return Verdict(s)
@@ -196,6 +200,7 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     fresh = fresh.with_meeting(replace(m, chance=True, dist_m=dist))
     who = f"standoff with {other.name}" + (f" (kept its way {KEEP_LIMIT} times)" if keeps
                                             else " (parked in its way)" if parked
+                                            else " (head-on)" if head_on
                                             else "" if stalled else " (it stands blocked)")
     plan = _masked_plan(ctx, obs, o)
     if plan is not None:
@@ -210,6 +215,31 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     refuge = route[-1] if route else obs.region
     return Verdict(replace(fresh, retreat=route, refuge=refuge, other=other.name,
                            wait_until_s=math.inf), None, (ev,))
+
+
+def _head_on(ctx: AgentContext, obs: Observation, s: Standoff) -> SensedDisc | None:
+    """The nearest sensed robot, if it stands in this robot's way to its target where
+    there is no room to pass, within :data:`RANGE_M`, in a meeting in which this robot
+    gives way: then it gives way at once, without waiting to be stalled.
+
+    Waiting cost a swap many seconds: the MPC of the robot that gives way backs off
+    from the other robot, loses it from sight, comes back at the nominal controller's
+    pace and backs off again, each lunge nearer the target than the last, so the stall
+    clock restarted at every lunge (seed 31, corridor-0057: robot0 gave way 14 s into
+    the meeting, by which time robot1 had kept its way three times and backed off too).
+    """
+    here = obs.pose.point
+    near = [d for d in obs.robots if d.position.distance_to(here) <= RANGE_M]
+    if not near:
+        return None
+    other = min(near, key=lambda d: d.position.distance_to(here))
+    m = s.meeting(other.name)
+    if m is None or not m.gives(obs.time_s):
+        return None
+    goal = ctx.centres[obs.progress.target]
+    if in_the_way(obs.pose, goal, (other.disc,), passing_rule(ctx)) is None:
+        return None
+    return None if _room_to_pass(ctx, here, other) else other
 
 
 def _room_to_pass(ctx: AgentContext, here: Point, other: SensedDisc) -> bool:

@@ -286,6 +286,19 @@ def test_a_corridor_standoff_is_resolved_within_seconds_of_the_meeting() -> None
     assert _count(res, "collision") == 0
 
 
+def test_head_on_with_no_room_to_pass_the_giver_gives_way_at_once() -> None:
+    """The robot that gives way acts on the first tick of the meeting, not after 3 s
+    stalled, and it is the only one: before, its MPC backed off and lunged back until
+    it was stalled (22.3 s here; seed 31 corridor-0057: 14 s, and the other robot
+    backed off too)."""
+    res = run_scenario(parse_scenario_text(SWAP))
+    met = min(e.time_s for e in res.events if e.kind == "mpc_activation")
+    gave = [e for e in res.events if e.kind == "conflict" and "standoff" in e.detail]
+    assert gave and "(head-on)" in gave[0].detail
+    assert gave[0].time_s - met < 0.5
+    assert {e.robot for e in gave if e.time_s < met + 10.0} == {gave[0].robot}
+
+
 def test_a_retreat_that_enters_no_region_of_its_route_for_wait_s_is_given_up() -> None:
     from ltlfleet.geometry import Pose
     from ltlfleet.runtime.strategies.comm_free_standoff import WAIT_S, Standoff, retreat_target

@@ -170,7 +170,7 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     stalled = obs.time_s - s.since_s >= STALL_S
     head_on = None if stalled else _head_on(ctx, obs, s)
     stalled = stalled or head_on is not None
-    other = (head_on or _nearest_robot(obs, held) if stalled
+    other = ((head_on or _nearest_robot(obs, held)) if stalled
              else blocked_by(s.meetings, obs, done_here(ctx, obs)))
     if other is None:
         return Verdict(s)
@@ -228,18 +228,14 @@ def _head_on(ctx: AgentContext, obs: Observation, s: Standoff) -> SensedDisc | N
     clock restarted at every lunge (seed 31, corridor-0057: robot0 gave way 14 s into
     the meeting, by which time robot1 had kept its way three times and backed off too).
     """
-    here = obs.pose.point
-    near = [d for d in obs.robots if d.position.distance_to(here) <= RANGE_M]
-    if not near:
-        return None
-    other = min(near, key=lambda d: d.position.distance_to(here))
-    m = s.meeting(other.name)
-    if m is None or not m.gives(obs.time_s):
+    other = _nearest_robot(obs)
+    m = None if other is None else s.meeting(other.name)
+    if other is None or m is None or not m.gives(obs.time_s):
         return None
     goal = ctx.centres[obs.progress.target]
     if in_the_way(obs.pose, goal, (other.disc,), passing_rule(ctx)) is None:
         return None
-    return None if _room_to_pass(ctx, here, other) else other
+    return None if _room_to_pass(ctx, obs.pose.point, other) else other
 
 
 def _room_to_pass(ctx: AgentContext, here: Point, other: SensedDisc) -> bool:

@@ -14,7 +14,7 @@ from ltlfleet.geometry import Point, Pose
 from ltlfleet.io.scenario import parse_scenario_text
 from ltlfleet.runtime.setup import Prepared, prepare
 from ltlfleet.runtime.strategies import AgentContext, Observation, SensedDisc
-from ltlfleet.runtime.strategies.comm_free_meeting import BLOCK_S, Meeting
+from ltlfleet.runtime.strategies.comm_free_meeting import BLOCK_S, Meeting, blocked_by
 from ltlfleet.runtime.strategies.comm_free_problem import track_discs
 from ltlfleet.runtime.strategies.comm_free_standoff import (
     KEEP_LIMIT,
@@ -316,3 +316,19 @@ def test_the_two_sides_of_a_meeting_give_way_complementarily_at_every_turn() -> 
                 meets.append(m)
             for t in start + np.array([0.0, 10.0, TURN_S - 0.1, TURN_S + 0.1, 95.0, 130.0]):
                 assert meets[0].gives(float(t)) != meets[1].gives(float(t))
+
+
+def test_a_robot_held_just_beyond_the_sensing_disc_still_blocks_a_giver() -> None:
+    """A giver shuttling on its own cycle is never stalled; the robot it blocks, pinned
+    1.1 m away (beyond the 0.8 m disc), is sensed only now and then and held in between
+    (seed 37 corridor-0009: 60 s). Held, it counts as standing there."""
+    m = Meeting("b", 0.0, 0.0, True, True, still_s=0.0, anchor=Point(0.0, 0.0))
+    b = SensedDisc("robot", "b", Point(1.1, 0.0), 0.0, 0.0, 0.15)
+    pose = Pose(0.0, 0.0, 0.0)
+    obs = Observation(BLOCK_S + 0.1, pose, Command(), 0, frozenset({0}),
+                      None, (), ())  # type: ignore[arg-type]
+    assert blocked_by((m,), obs) is None  # not sensed this tick
+    assert blocked_by((m,), obs, held=(b,)) == b
+    assert blocked_by((replace(m, even=False, odd=False),), obs, held=(b,)) is None  # keeps
+    person = replace(b, kind="person")
+    assert blocked_by((m,), obs, held=(person,)) is None

@@ -82,12 +82,20 @@ def _seen(m: Meeting, d: SensedDisc, obs: Observation) -> Meeting:
     return replace(m, seen_s=now)
 
 
-def blocked_by(meetings: tuple[Meeting, ...], obs: Observation, parked: bool = False
-               ) -> SensedDisc | None:
-    """A sensed robot that has stood still beside this one for :data:`BLOCK_S` while
-    this one stayed at one spot, in a meeting in which this robot gives way (or any
-    meeting, when this robot is ``parked``)."""
-    for d in obs.robots:
+def blocked_by(meetings: tuple[Meeting, ...], obs: Observation, parked: bool = False,
+               held: tuple[SensedDisc, ...] = ()) -> SensedDisc | None:
+    """A robot, sensed or ``held`` (lost from the sensing disc a moment ago), that has
+    stood still beside this one for :data:`BLOCK_S` while this one stayed at one spot,
+    in a meeting in which this robot gives way (or any meeting, when this robot is
+    ``parked``).
+
+    Held robots count: a robot pinned just beyond the sensing radius is seen only now and
+    then, and a giver shuttling on its own cycle (each crossing is progress, so it is
+    never stalled) left it standing there (seed 37, corridor-0009: robot1 1.1 m from
+    robot2 for 60 s, the corridor-swap stall of that batch).
+    """
+    sensed = {d.name for d in obs.robots}
+    for d in obs.robots + tuple(h for h in held if h.kind == "robot" and h.name not in sensed):
         m = next((k for k in meetings if k.other == d.name), None)
         if (m is not None and (parked or m.gives(obs.time_s))
                 and obs.time_s - m.still_s >= BLOCK_S):

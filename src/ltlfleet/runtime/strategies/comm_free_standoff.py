@@ -171,7 +171,7 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
     head_on = None if stalled else _head_on(ctx, obs, s)
     stalled = stalled or head_on is not None
     other = ((head_on or _nearest_robot(obs, held)) if stalled
-             else blocked_by(s.meetings, obs, done_here(ctx, obs)))
+             else blocked_by(s.meetings, obs, done_here(ctx, obs), held))
     if other is None:
         return Verdict(s)
     ws = ctx.workspace

@@ -12,7 +12,7 @@ from ltlfleet.geometry import Point
 from ltlfleet.runtime.strategies import AgentContext, Observation, SensedDisc
 
 __all__ = ["BLOCK_S", "HOVER_M", "KEEP_LIMIT", "MEET_GAP_S", "RANGE_M", "SENSED_STILL_MPS",
-           "Meeting", "blocked_by", "done_here", "new_meeting", "parked_in_the_way",
+           "Meeting", "blocked_by", "done_here", "known_robots", "new_meeting", "parked_in_the_way",
            "update_meetings"]
 
 RANGE_M = 1.6
@@ -94,13 +94,18 @@ def blocked_by(meetings: tuple[Meeting, ...], obs: Observation, parked: bool = F
     never stalled) left it standing there (seed 37, corridor-0009: robot1 1.1 m from
     robot2 for 60 s, the corridor-swap stall of that batch).
     """
-    sensed = {d.name for d in obs.robots}
-    for d in obs.robots + tuple(h for h in held if h.kind == "robot" and h.name not in sensed):
+    for d in known_robots(obs, held):
         m = next((k for k in meetings if k.other == d.name), None)
         if (m is not None and (parked or m.gives(obs.time_s))
                 and obs.time_s - m.still_s >= BLOCK_S):
             return d
     return None
+
+
+def known_robots(obs: Observation, held: tuple[SensedDisc, ...] = ()) -> tuple[SensedDisc, ...]:
+    """The robots sensed now, then those of ``held`` (lost a moment ago) not sensed now."""
+    sensed = {d.name for d in obs.robots}
+    return obs.robots + tuple(d for d in held if d.kind == "robot" and d.name not in sensed)
 
 
 def parked_in_the_way(ctx: AgentContext, obs: Observation, m: Meeting,

@@ -65,6 +65,7 @@ from ltlfleet.runtime.strategies.comm_free_meeting import (
     Meeting,
     blocked_by,
     done_here,
+    known_robots,
     new_meeting,
     parked_in_the_way,
     update_meetings,
@@ -145,9 +146,7 @@ def meet(s: Standoff, ctx: AgentContext, obs: Observation, cuts: frozenset[int])
 
 def _nearest_robot(obs: Observation, held: tuple[SensedDisc, ...] = ()) -> SensedDisc | None:
     here = obs.pose.point
-    sensed = {d.name for d in obs.robots}
-    both = obs.robots + tuple(d for d in held if d.kind == "robot" and d.name not in sensed)
-    near = [d for d in both if d.position.distance_to(here) <= RANGE_M]
+    near = [d for d in known_robots(obs, held) if d.position.distance_to(here) <= RANGE_M]
     return min(near, key=lambda d: d.position.distance_to(here)) if near else None
 
 

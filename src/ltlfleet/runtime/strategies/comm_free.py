@@ -271,9 +271,8 @@ def _deeper(ctx: AgentContext, obs: Observation, progress: PlanProgress,
     """
     region = obs.region
     deep = deep_in if deep_in == region else None
-    if region is None or progress.previous != progress.target or region != progress.last:
-        return None, deep
-    if deep is not None:
+    if (region is None or deep is not None or progress.previous != progress.target
+            or region != progress.last):
         return None, deep
     back = ctx.workspace.regions[progress.target].shape
     if distance_point_shape(obs.pose.point, back) >= DEEPER_M:

@@ -46,7 +46,6 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
-from ltlfleet.control.mpc.passing import in_the_way
 from ltlfleet.control.nominal import start_progress
 from ltlfleet.coordination.standoff import (
     my_side,
@@ -70,7 +69,7 @@ from ltlfleet.runtime.strategies.comm_free_meeting import (
     parked_in_the_way,
     update_meetings,
 )
-from ltlfleet.runtime.strategies.comm_free_problem import passing_rule
+from ltlfleet.runtime.strategies.comm_free_problem import discs_in_the_way
 
 __all__ = ["KEEP_LIMIT", "MEET_GAP_S", "PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Meeting",
            "Standoff", "Verdict", "meet", "resolve", "retreat_target", "update_stall"]
@@ -228,11 +227,12 @@ def _head_on(ctx: AgentContext, obs: Observation, s: Standoff) -> SensedDisc | N
     the meeting, by which time robot1 had kept its way three times and backed off too).
     """
     other = _nearest_robot(obs)
-    m = None if other is None else s.meeting(other.name)
-    if other is None or m is None or not m.gives(obs.time_s):
+    if other is None:
         return None
-    goal = ctx.centres[obs.progress.target]
-    if in_the_way(obs.pose, goal, (other.disc,), passing_rule(ctx)) is None:
+    m = s.meeting(other.name)
+    if m is None or not m.gives(obs.time_s):
+        return None
+    if other.name not in discs_in_the_way(ctx, obs.pose, obs.progress.target, (other,)):
         return None
     return None if _room_to_pass(ctx, obs.pose.point, other) else other
 

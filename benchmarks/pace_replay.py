@@ -42,8 +42,9 @@ def _instrument(log: dict[str, list[dict[str, Any]]]) -> None:
     """Wrap Agent._shielded to log the strategy's and the applied command per tick."""
     orig = _ORIG
 
-    def shielded(self: Any, pose: Any, det: Any, command: Any, events: Any) -> Any:
-        out = orig(self, pose, det, command, events)
+    def shielded(self: Any, pose: Any, det: Any, command: Any, events: Any,
+                 **kw: Any) -> Any:
+        out = orig(self, pose, det, command, events, **kw)
         mem = self.memory
         near = [math.dist((pose.x_m, pose.y_m), (d.disc.x_m, d.disc.y_m))
                 for d in det.robots + det.people]

@@ -21,7 +21,9 @@ tracked again.
 The passing point is clamped into the arena and discarded (the centre is kept) if it
 falls inside a static obstacle or a trap region, each grown by the robot's footprint --
 the MPC's trap and obstacle penalties are not weakened, so passing never aims the robot
-into a trap.
+into a trap. ``band_m`` asks more room than that (comm-free asks it of a robot that was
+not passing last tick: the point moves with the robot, and at a bare threshold the
+rule flipped every tick).
 """
 
 from __future__ import annotations
@@ -89,13 +91,14 @@ def _blocked(p: Point, shapes: tuple[Shape, ...], radius_m: float) -> bool:
 def passing_point(
     pose: Pose, goal: Point, moving: tuple[MovingDisc, ...], rule: PassingRule, *,
     workspace: Box | None = None, static: tuple[Shape, ...] = (), traps: tuple[Shape, ...] = (),
+    band_m: float = 0.0,
 ) -> Point | None:
     """The point to track instead of ``goal`` while passing a disc in the way, or
     ``None`` when nothing is in the way (or the passing point is not admissible).
 
     The point lies beside the disc (same coordinate along the way), a passing distance
     to the right of it, clamped into ``workspace`` shrunk by ``margin_m``; it is rejected
-    if it is within the footprint of a static shape or a trap region.
+    if it is within the footprint (plus ``band_m``) of a static shape or a trap region.
     """
     found = in_the_way(pose, goal, moving, rule)
     if found is None:
@@ -116,6 +119,6 @@ def passing_point(
         if lo_y <= hi_y:
             y = min(max(y, lo_y), hi_y)
     p = Point(x, y)
-    if _blocked(p, static + traps, rule.robot_radius_m):
+    if _blocked(p, static + traps, rule.robot_radius_m + band_m):
         return None
     return p

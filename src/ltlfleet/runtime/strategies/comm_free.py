@@ -92,6 +92,7 @@ __all__ = ["CommFreeMemory", "CommFreeStrategy", "make", "mpc_problem_for", "sta
 DETOUR_MARGIN_M = 0.03  # clearance asked of the straight line to the next waypoint
 STILL_MPS, STILL_RADPS = 0.02, 0.05  # a command this small stands still
 DEEPER_M = 0.25  # how far into a region before the MPC heads back where it came from
+PASS_BAND_M = 0.1  # the room a passing point needs beyond the footprint, unless passing
 
 
 @dataclass(frozen=True, slots=True)
@@ -111,6 +112,7 @@ class CommFreeMemory:
     standoff: Standoff = field(default_factory=Standoff)
     backing_to: int | None = None  # the target the MPC last drove to (see drive_to)
     deep_in: int | None = None  # the region the robot has gone DEEPER_M into (_deeper)
+    aside: bool = False  # the MPC tracked a passing point last tick
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -227,9 +229,14 @@ class CommFreeStrategy:
         lay = solver.layout
         via = detour_point(ctx.workspace, obs.pose.point, obs.region, target, goal,
                            footprint_m=ctx.footprint_radius_m, margin_m=DETOUR_MARGIN_M)
+        # Hysteresis: a passing point moves with the robot; taken and dropped at one
+        # threshold, the MPC drove forwards and backwards in turn, every tick (seed 37,
+        # corridor-0001: robot0 locked 3 s on the R10/R11 edge at +-0.35 m/s).
+        band = 0.0 if memory.active and memory.aside else PASS_BAND_M
         problem = mpc_problem_for(ctx, obs, target, discs=discs, max_sensed=lay.max_obstacles,
                                   max_static=lay.max_static, max_traps=lay.max_traps,
-                                  goal=via or aim, beside=beside)
+                                  goal=via or aim, beside=beside, band_m=band)
+        aside = problem.target_region is None and (via or aim) is None
         result = solver.solve(obs.pose, problem, memory.warm if memory.active else None)
         failures = memory.failures
         if not result.status.ok:
@@ -237,7 +244,7 @@ class CommFreeStrategy:
             events.append(Event("solver_failure", f"{result.status.value}: {result.message}"))
         mem = replace(memory, active=True, warm=result.warm, activations=activations,
                       solves=memory.solves + 1, failures=failures, last=result,
-                      tracked=tracked, passing=passing, backing_to=target)
+                      tracked=tracked, passing=passing, backing_to=target, aside=aside)
         command = result.command
         if not (math.isfinite(command.v_mps) and math.isfinite(command.w_radps)):
             command = Command()

@@ -60,7 +60,7 @@ def mpc_problem_for(
     ctx: AgentContext, obs: Observation, target: int, *, max_sensed: int = MAX_SENSED,
     max_static: int = MAX_STATIC, max_traps: int = MAX_TRAPS,
     discs: tuple[SensedDisc, ...] | None = None, goal: Point | None = None,
-    beside: frozenset[str] = frozenset(),
+    beside: frozenset[str] = frozenset(), band_m: float = 0.0,
 ) -> MpcProblem:
     """The instance of eq. (3) for this robot and tick, X_des = region ``target``.
 
@@ -71,7 +71,8 @@ def mpc_problem_for(
     replaces the centre of X_des as the tracked point (a detour through a shared edge),
     without the terminal condition. The robots named in ``beside`` (waiting for this one at
     a crossing, driving away from it, standing clear of its way) are not passed by the
-    right-hand rule, and their penalty is cut off at ``crossing_influence_m``.
+    right-hand rule, and their penalty is cut off at ``crossing_influence_m``. A passing
+    point is taken only with ``band_m`` to spare (:func:`passing_point`).
     """
     p = obs.pose.point
     reach = ctx.bounds.v_max_mps * ctx.mpc.horizon_s + 1.0
@@ -86,7 +87,8 @@ def mpc_problem_for(
     robots = tuple(m for m, d in zip(moving, sensed, strict=False)
                    if d.kind == "robot" and d.name not in beside)
     passing = passing_point(obs.pose, ctx.centres[target], robots, passing_rule(ctx),
-                            workspace=ctx.workspace.bounds, static=static, traps=near_traps)
+                            workspace=ctx.workspace.bounds, static=static, traps=near_traps,
+                            band_m=band_m)
     aim = ctx.centres[target] if goal is None else goal
     passing = passing if goal is None else None
     return MpcProblem(

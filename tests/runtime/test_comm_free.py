@@ -9,7 +9,7 @@ import pytest
 
 from ltlfleet.control.nominal import advance_progress, start_progress
 from ltlfleet.dynamics import Command
-from ltlfleet.geometry import Pose
+from ltlfleet.geometry import Point, Pose
 from ltlfleet.io.scenario import parse_scenario_text
 from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.setup import prepare, run_scenario
@@ -180,6 +180,11 @@ def test_passing_point_is_right_of_the_disc_and_admissible() -> None:
                          traps=(trap,)) is None
     assert passing_point(west, goal, ahead, rule, workspace=Box(0, 0, 6, 3),
                          static=(trap,)) is None
+    # A shape 0.25 m from the point clears the 0.2 m footprint, not the footprint plus a
+    # 0.1 m band (asked of a robot that was not passing last tick).
+    near = Box(2.0, 2.5, 3.0, 3.0)
+    assert passing_point(west, goal, ahead, rule, static=(near,)) is not None
+    assert passing_point(west, goal, ahead, rule, static=(near,), band_m=0.1) is None
 
 
 def test_a_robot_being_passed_is_held_longer_at_its_last_position() -> None:
@@ -370,3 +375,43 @@ def test_the_mpc_goes_deeper_once_per_entry_not_at_every_tick() -> None:
     assert aim is None and deep == r2  # heading back: not sent in again
     aim, deep = _deeper(ctx, replace(at(0.5), region=r1), progress, deep)
     assert deep is None  # left R2: the next entry goes deeper again
+
+
+BESIDE_A_WALL = """
+name: beside-a-wall
+workspace:
+  grid: {rows: 3, cols: 6, cell_m: 1.0}
+  obstacles: [R17]
+robots:
+  - name: a
+    start: {x_m: 5.5, y_m: 1.5, theta_rad: 3.14159}
+    task: "[]<> R7 && []<> R12"
+strategy: comm-free
+seed: 0
+"""
+
+
+def test_a_passing_point_is_taken_up_only_with_room_to_spare() -> None:
+    """Heading west from R12 to R11 with a robot in the way whose passing point clears the
+    obstacle R17 by the footprint plus half the band: a robot already passing keeps
+    passing, one that was not keeps tracking R11. With one threshold for both, the rule
+    flipped every tick at it and the MPC drove forwards and backwards in turn (seed 37,
+    corridor-0001)."""
+    from ltlfleet.runtime.strategies.comm_free import PASS_BAND_M, CommFreeMemory, make
+    from ltlfleet.sim.sensing import SensedDisc
+
+    prep = prepare(parse_scenario_text(BESIDE_A_WALL))
+    ctx, plan = prep.contexts[0], prep.plans[0]
+    r12 = ctx.ts.names.index("R12")
+    progress = start_progress(plan, r12)
+    assert ctx.ts.names[progress.target] == "R11"
+    r = ctx.footprint_radius_m
+    pass_m = 2 * r + ctx.mpc.clearance_m + ctx.mpc.pass_gap_m
+    point_y = 2.0 - (r + PASS_BAND_M / 2)  # R17's lower edge is y = 2
+    other = SensedDisc("robot", "b", Point(4.9, 1.5 + (point_y - 1.5) - pass_m), 0.0, 0.0, r)
+    obs = Observation(10.0, Pose(5.5, 1.5, math.pi), Command(), r12, ctx.task.initial_buchi(r12),
+                      progress, (other,), ())
+    strategy = make(ctx)
+    for aside in (False, True):
+        memory = CommFreeMemory(active=True, aside=aside)
+        assert strategy.decide(ctx, obs, memory).memory.aside is aside

@@ -12,8 +12,10 @@ the same verdict from the map, the two positions and the two names, no messages)
 * the robot that gives way replans with the other robot's region masked; if that plan
   heads elsewhere (another door), it takes it. Otherwise it backs into its refuge
   (:func:`~ltlfleet.coordination.standoff.refuge_route`, never through a trap region
-  of its Büchi set), waits there until the other robot is out of sight, out of its way,
-  or :data:`WAIT_S` have passed, and then replans from where it stands.
+  of its Büchi set), or where there is none steps aside into a neighbouring region
+  away from the other robot (:func:`_step_aside`), waits there (at least
+  :data:`REFUGE_MIN_S`) until the other robot is out of sight, out of its way, or
+  :data:`WAIT_S` have passed, and then replans from where it stands.
 
 Who gives way is settled once per **meeting** (:class:`Meeting`, :func:`meet`): a meeting
 with another robot starts on the first tick the two sense each other (the distance is
@@ -37,7 +39,7 @@ from every refuge. (Counted in a row with a 6 s window instead, a robot judging 
 7 s never got past the first chance nor the count: seed-9 corridor-0000, rooms-0005.)
 
 Events: ``conflict`` when it gives way (with whom, and how), ``hold`` when it should
-but has no refuge.
+but has neither a refuge nor a step aside.
 """
 
 from __future__ import annotations
@@ -71,8 +73,9 @@ from ltlfleet.runtime.strategies.comm_free_meeting import (
 )
 from ltlfleet.runtime.strategies.comm_free_problem import discs_in_the_way
 
-__all__ = ["KEEP_LIMIT", "MEET_GAP_S", "PROGRESS_M", "RANGE_M", "STALL_S", "WAIT_S", "Meeting",
-           "Standoff", "Verdict", "meet", "resolve", "retreat_target", "update_stall"]
+__all__ = ["KEEP_LIMIT", "MEET_GAP_S", "PROGRESS_M", "RANGE_M", "REFUGE_MIN_S", "STALL_S",
+           "WAIT_S", "Meeting", "Standoff", "Verdict", "meet", "resolve", "retreat_target",
+           "update_stall"]
 
 STALL_S = 3.0
 """Seconds without progress towards the target that make a robot stalled."""
@@ -82,6 +85,8 @@ AWAY_MPS = 0.05
 """A robot moving away from this one this fast is already making way."""
 WAIT_S = 20.0
 """The longest wait in a refuge before replanning anyway."""
+REFUGE_MIN_S = 8.0
+"""The shortest wait in a refuge (the other robot may be on its way, out of sight)."""
 BACKED_M = 0.1
 """A robot this much farther away than at the last judgement (or the meeting's first
 tick) has made way meanwhile: the judgement does not count towards :data:`KEEP_LIMIT`."""
@@ -205,11 +210,14 @@ def resolve(ctx: AgentContext, obs: Observation, s: Standoff, cuts: frozenset[in
         ev = Event("conflict", f"{who}: replanned around {ctx.ts.names[o]}")
         return Verdict(fresh, plan, (ev,))
     route = _safe_route(ctx, obs, o, other, cuts)
+    how = "backing off via"
+    if route is None:
+        route, how = _step_aside(ctx, obs, o, other, cuts), "stepping aside into"
     if route is None:
         ev = Event("hold", f"{who}: no refuge, waiting")
         return Verdict(fresh, None, (ev,))
     names = ",".join(ctx.ts.names[r] for r in route) or "none (out of its way here)"
-    ev = Event("conflict", f"{who}: backing off via {names}")
+    ev = Event("conflict", f"{who}: {how} {names}")
     refuge = route[-1] if route else obs.region
     return Verdict(replace(fresh, retreat=route, refuge=refuge, other=other.name,
                            wait_until_s=math.inf), None, (ev,))
@@ -297,6 +305,31 @@ def _safe_route(ctx: AgentContext, obs: Observation, o: int, other: SensedDisc,
     return route if ctx.task.keeps_task(obs.buchi, route) else None
 
 
+def _step_aside(ctx: AgentContext, obs: Observation, o: int, other: SensedDisc,
+                cuts: frozenset[int]) -> tuple[int, ...] | None:
+    """Where there is no refuge: one step into the neighbouring region whose centre is
+    farthest from the other robot, if farther than this robot stands (not ``o``, a cut
+    region or a trap region, and the task stays satisfiable); None if there is none.
+
+    A refuge is never next to the other robot's region, and in a small room every
+    region is: two robots side by side at a corridor's mouth, both bound into it, both
+    "held" with no refuge and their MPCs froze, 0.64 m apart, for the last 44 s of the
+    episode (seed 41, corridor-0006). The step clears the mouth for the other robot.
+    """
+    region = obs.region
+    assert region is not None
+    traps = ctx.task.trap_regions(obs.buchi)
+    there = other.position
+    here_m = obs.pose.point.distance_to(there)
+    steps = [r for r in (int(j) for j in ctx.ts.neighbours(region))
+             if r != o and ctx.ts.is_free(r) and r not in cuts and r not in traps
+             and ctx.centres[r].distance_to(there) > here_m
+             and ctx.task.keeps_task(obs.buchi, (r,))]
+    if not steps:
+        return None
+    return (max(steps, key=lambda r: ctx.centres[r].distance_to(there)),)
+
+
 def retreat_target(
     ctx: AgentContext, obs: Observation, s: Standoff,
     in_the_way: Callable[[SensedDisc], bool] = lambda _d: True,
@@ -308,7 +341,12 @@ def retreat_target(
     follower aimed at a refuge's centre through a wall, and the robot stood 110 s in
     front of it waiting to get there); in the refuge the robot waits
     while the other robot is within :data:`RANGE_M` and ``in_the_way`` (of its plan), at
-    most :data:`WAIT_S` after arriving.
+    most :data:`WAIT_S` after arriving, and at least :data:`REFUGE_MIN_S`: backing off (or
+    stepping aside, :func:`_step_aside`) takes the robot out of the other's sensing disc,
+    and released as soon as it lost the other from sight, the robot drove straight back
+    into its way, to meet it head-on again (seed 41, corridor-0006: robot0 backed out of
+    the corridor twice in 15 s, until robot1, having kept its way three times, backed
+    out of it too).
     """
     route = s.retreat
     while route and obs.region == route[0]:
@@ -324,6 +362,7 @@ def retreat_target(
     here = obs.pose.point
     near = [d for d in obs.robots if d.name == s.other
             and d.position.distance_to(here) <= RANGE_M and in_the_way(d)]
-    if near and obs.time_s < s.wait_until_s:
+    early = obs.time_s < s.wait_until_s - WAIT_S + REFUGE_MIN_S
+    if (near or early) and obs.time_s < s.wait_until_s:
         return s, s.refuge
     return s.cleared(obs.time_s), None

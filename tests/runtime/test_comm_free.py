@@ -324,6 +324,32 @@ def test_a_retreat_that_enters_no_region_of_its_route_for_wait_s_is_given_up() -
     assert to is None and not s4.retreating  # stuck on the way (before: backing off forever)
 
 
+def test_a_robot_in_its_refuge_waits_at_least_refuge_min_s_with_nobody_in_sight() -> None:
+    """Released as soon as it lost the other robot from sight, a robot that had backed
+    out of a corridor drove straight back in, to meet the other head-on again (seed 41,
+    corridor-0006: twice in 15 s)."""
+    from ltlfleet.geometry import Pose
+    from ltlfleet.runtime.strategies.comm_free_standoff import (
+        REFUGE_MIN_S,
+        WAIT_S,
+        Standoff,
+        retreat_target,
+    )
+
+    class Obs:  # the fields retreat_target reads: in the refuge (region 3), nobody sensed
+        def __init__(self, t: float) -> None:
+            self.time_s, self.region, self.robots = t, 3, ()
+            self.pose = Pose(0.5, 0.5, 0.0)
+
+    s = Standoff(since_s=10.0, retreat=(), refuge=3, other="b", wait_until_s=math.inf)
+    s1, to = retreat_target(None, Obs(12.0), s)  # type: ignore[arg-type]
+    assert to == 3 and s1.wait_until_s == 12.0 + WAIT_S  # arrived at 12 s
+    s2, to = retreat_target(None, Obs(12.0 + REFUGE_MIN_S - 0.1), s1)  # type: ignore[arg-type]
+    assert to == 3  # before: released at 12 s
+    s3, to = retreat_target(None, Obs(12.0 + REFUGE_MIN_S + 0.1), s2)  # type: ignore[arg-type]
+    assert to is None and not s3.retreating
+
+
 # Two adjacent goals, and a robot parked beside their shared edge so the MPC drives.
 SHUTTLE = """
 name: shuttle
@@ -415,3 +441,50 @@ def test_a_passing_point_is_taken_up_only_with_room_to_spare() -> None:
     for aside in (False, True):
         memory = CommFreeMemory(active=True, aside=aside)
         assert strategy.decide(ctx, obs, memory).memory.aside is aside
+
+
+# seed 41, corridor-0006: the right room (R7, R8, R15, R16, R23, R24) of a 3 x 8 corridor
+# layout; the corridor R10-R14 is entered from R15.
+MOUTH = """
+name: mouth
+workspace:
+  grid: {rows: 3, cols: 8, cell_m: 1.0}
+  obstacles: [R3, R4, R5, R6, R19, R20, R21, R22]
+robots:
+  - name: robot0
+    start: {x_m: 6.94, y_m: 1.76, theta_rad: 0.34}
+    task: "[]<> R7 && []<> R17"
+  - name: robot1
+    start: {x_m: 6.92, y_m: 1.12, theta_rad: -0.3}
+    task: "[]<> R17 && []<> R8"
+connectivity: 8
+strategy: comm-free
+seed: 0
+"""
+
+
+def test_a_giver_with_no_refuge_steps_aside_away_from_the_other_robot() -> None:
+    """Two robots side by side in R15, both bound into the corridor: every region next to
+    R15 is next to the other robot's region, so there is no refuge; before, both "held"
+    and their MPCs froze 0.64 m apart for the last 44 s of the episode. The giver steps
+    into the neighbour farthest from the other robot (R24), not a cut region (R14, R15)."""
+    from ltlfleet.coordination.standoff import cut_regions
+    from ltlfleet.runtime.strategies.comm_free_meeting import Meeting
+    from ltlfleet.runtime.strategies.comm_free_standoff import STALL_S, Standoff, resolve
+    from ltlfleet.sim.sensing import SensedDisc
+
+    prep = prepare(parse_scenario_text(MOUTH))
+    ctx, plan = prep.contexts[0], prep.plans[0]
+    names = ctx.ts.names
+    r15 = names.index("R15")
+    progress = start_progress(plan, r15)
+    other = SensedDisc("robot", "robot1", Point(6.92, 1.12), 0.0, 0.0, ctx.footprint_radius_m)
+    obs = Observation(20.0, Pose(6.94, 1.76, 0.34), Command(), r15,
+                      ctx.task.initial_buchi(r15), progress, (other,), ())
+    gives = Meeting("robot1", 0.0, 20.0, even=True, odd=True, chance=True)
+    s = Standoff(target=progress.target, best_m=1.0, since_s=20.0 - STALL_S,
+                 meetings=(gives,))
+    verdict = resolve(ctx, obs, s, cut_regions(ctx.ts))
+    assert [e.kind for e in verdict.events] == ["conflict"]
+    assert "stepping aside into R24" in verdict.events[0].detail
+    assert verdict.standoff.refuge == names.index("R24")

@@ -308,8 +308,8 @@ def _safe_route(ctx: AgentContext, obs: Observation, o: int, other: SensedDisc,
 def _step_aside(ctx: AgentContext, obs: Observation, o: int, other: SensedDisc,
                 cuts: frozenset[int]) -> tuple[int, ...] | None:
     """Where there is no refuge: one step into the neighbouring region whose centre is
-    farthest from the other robot, if farther than this robot stands (not ``o``, a cut
-    region or a trap region, and the task stays satisfiable); None if there is none.
+    farthest from the other robot, if farther than this robot stands (not ``o``, not a
+    cut region, and one whose entry keeps the task satisfiable); None if there is none.
 
     A refuge is never next to the other robot's region, and in a small room every
     region is: two robots side by side at a corridor's mouth, both bound into it, both
@@ -318,11 +318,10 @@ def _step_aside(ctx: AgentContext, obs: Observation, o: int, other: SensedDisc,
     """
     region = obs.region
     assert region is not None
-    traps = ctx.task.trap_regions(obs.buchi)
     there = other.position
     here_m = obs.pose.point.distance_to(there)
     steps = [r for r in (int(j) for j in ctx.ts.neighbours(region))
-             if r != o and ctx.ts.is_free(r) and r not in cuts and r not in traps
+             if r != o and ctx.ts.is_free(r) and r not in cuts
              and ctx.centres[r].distance_to(there) > here_m
              and ctx.task.keeps_task(obs.buchi, (r,))]
     if not steps:
@@ -362,7 +361,7 @@ def retreat_target(
     here = obs.pose.point
     near = [d for d in obs.robots if d.name == s.other
             and d.position.distance_to(here) <= RANGE_M and in_the_way(d)]
-    early = obs.time_s < s.wait_until_s - WAIT_S + REFUGE_MIN_S
+    early = obs.time_s < s.wait_until_s - WAIT_S + REFUGE_MIN_S  # arrived + REFUGE_MIN_S
     if (near or early) and obs.time_s < s.wait_until_s:
         return s, s.refuge
     return s.cleared(obs.time_s), None

@@ -304,23 +304,25 @@ def test_head_on_with_no_room_to_pass_the_giver_gives_way_at_once() -> None:
     assert {e.robot for e in gave if e.time_s < met + 10.0} == {gave[0].robot}
 
 
+class _InRegion:
+    """The fields :func:`retreat_target` reads: the time, the region, nobody sensed."""
+
+    def __init__(self, t: float, region: int) -> None:
+        self.time_s, self.region, self.robots = t, region, ()
+        self.pose = Pose(0.5, 0.5, 0.0)
+
+
 def test_a_retreat_that_enters_no_region_of_its_route_for_wait_s_is_given_up() -> None:
-    from ltlfleet.geometry import Pose
     from ltlfleet.runtime.strategies.comm_free_standoff import WAIT_S, Standoff, retreat_target
 
-    class Obs:  # the fields retreat_target reads
-        def __init__(self, t: float, region: int) -> None:
-            self.time_s, self.region, self.robots = t, region, ()
-            self.pose = Pose(0.5, 0.5, 0.0)
-
     s = Standoff(since_s=10.0, retreat=(2, 3), refuge=3, other="b", wait_until_s=math.inf)
-    s1, to = retreat_target(None, Obs(12.0, 1), s)  # type: ignore[arg-type]
+    s1, to = retreat_target(None, _InRegion(12.0, 1), s)  # type: ignore[arg-type]
     assert to == 2 and s1.retreat == (2, 3)
-    s2, to = retreat_target(None, Obs(20.0, 2), s1)  # type: ignore[arg-type]
+    s2, to = retreat_target(None, _InRegion(20.0, 2), s1)  # type: ignore[arg-type]
     assert to == 3 and s2.step_s == 20.0  # a region entered: the clock restarts
-    s3, to = retreat_target(None, Obs(20.0 + WAIT_S - 0.1, 2), s2)  # type: ignore[arg-type]
+    s3, to = retreat_target(None, _InRegion(20.0 + WAIT_S - 0.1, 2), s2)  # type: ignore[arg-type]
     assert to == 3
-    s4, to = retreat_target(None, Obs(20.0 + WAIT_S + 0.1, 2), s3)  # type: ignore[arg-type]
+    s4, to = retreat_target(None, _InRegion(20.0 + WAIT_S + 0.1, 2), s3)  # type: ignore[arg-type]
     assert to is None and not s4.retreating  # stuck on the way (before: backing off forever)
 
 
@@ -328,7 +330,6 @@ def test_a_robot_in_its_refuge_waits_at_least_refuge_min_s_with_nobody_in_sight(
     """Released as soon as it lost the other robot from sight, a robot that had backed
     out of a corridor drove straight back in, to meet the other head-on again (seed 41,
     corridor-0006: twice in 15 s)."""
-    from ltlfleet.geometry import Pose
     from ltlfleet.runtime.strategies.comm_free_standoff import (
         REFUGE_MIN_S,
         WAIT_S,
@@ -336,17 +337,15 @@ def test_a_robot_in_its_refuge_waits_at_least_refuge_min_s_with_nobody_in_sight(
         retreat_target,
     )
 
-    class Obs:  # the fields retreat_target reads: in the refuge (region 3), nobody sensed
-        def __init__(self, t: float) -> None:
-            self.time_s, self.region, self.robots = t, 3, ()
-            self.pose = Pose(0.5, 0.5, 0.0)
-
     s = Standoff(since_s=10.0, retreat=(), refuge=3, other="b", wait_until_s=math.inf)
-    s1, to = retreat_target(None, Obs(12.0), s)  # type: ignore[arg-type]
-    assert to == 3 and s1.wait_until_s == 12.0 + WAIT_S  # arrived at 12 s
-    s2, to = retreat_target(None, Obs(12.0 + REFUGE_MIN_S - 0.1), s1)  # type: ignore[arg-type]
+    arrived_s, refuge = 12.0, 3
+    s1, to = retreat_target(None, _InRegion(arrived_s, refuge), s)  # type: ignore[arg-type]
+    assert to == 3 and s1.wait_until_s == arrived_s + WAIT_S
+    early = _InRegion(arrived_s + REFUGE_MIN_S - 0.1, refuge)
+    s2, to = retreat_target(None, early, s1)  # type: ignore[arg-type]
     assert to == 3  # before: released at 12 s
-    s3, to = retreat_target(None, Obs(12.0 + REFUGE_MIN_S + 0.1), s2)  # type: ignore[arg-type]
+    late = _InRegion(arrived_s + REFUGE_MIN_S + 0.1, refuge)
+    s3, to = retreat_target(None, late, s2)  # type: ignore[arg-type]
     assert to is None and not s3.retreating
 
 

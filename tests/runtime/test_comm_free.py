@@ -369,11 +369,32 @@ seed: 0
 
 def test_the_mpc_does_not_shuttle_across_the_edge_of_two_goals() -> None:
     """Before, the MPC crossed R1's and R2's shared edge back every tick, each crossing a
-    visit: 66 "cycles" in 60 s. Now it drives 0.25 m into a region before it heads back."""
-    res = run_scenario(parse_scenario_text(SHUTTLE))
-    a = res.stats[0]
-    assert 2 <= a.suffix_cycles <= 15
+    visit: 66 "cycles" in 60 s. Now the robot goes 0.2 m into a region at least (the MPC
+    DEEPER_M, the follower to within pass_radius_m of the centre) before it heads back:
+    0.8 m a cycle or more, at 0.35 m/s at most."""
+    sc = parse_scenario_text(SHUTTLE)
+    res = run_scenario(sc)
+    a, spec = res.stats[0], sc.robots[0]
+    assert 2 <= a.suffix_cycles <= sc.duration_s * spec.v_max_mps / (4 * 0.2)
     assert res.collisions == 0
+
+
+def test_going_back_the_follower_first_passes_its_own_regions_centre() -> None:
+    """Sent back to R1 on entering R2, the follower drives on to R2's centre and then
+    backs out; driving both ways, aimed straight at R1, it backed across the edge at
+    once, every time (exp3: 671 "cycles" in 200 s)."""
+    prep = prepare(parse_scenario_text(SHUTTLE))
+    ctx, strategy, plan = prep.contexts[0], prep.strategies[0], prep.plans[0]
+    r1, r2 = ctx.ts.names.index("R1"), ctx.ts.names.index("R2")
+    progress = advance_progress(start_progress(plan, r1), r2)
+    assert (progress.previous, progress.last, progress.target) == (r1, r2, r1)
+    just_in = Observation(10.0, Pose(1.05, 0.5, 0.0), Command(0.3, 0.0), r2,
+                          ctx.task.initial_buchi(r2), progress, (), ())
+    memory = strategy.initial_memory()
+    assert strategy.decide(ctx, just_in, memory).command.v_mps > 0.1  # on to the centre
+    at_centre = replace(just_in, pose=Pose(1.45, 0.5, 0.0))
+    passed = replace(memory, nominal=r2)  # the nominal memory: R2's centre passed
+    assert strategy.decide(ctx, at_centre, passed).command.v_mps < -0.1  # then back
 
 
 def test_the_mpc_goes_deeper_once_per_entry_not_at_every_tick() -> None:

@@ -141,7 +141,6 @@ def test_a_goal_behind_is_driven_to_backwards_not_turned_to_on_the_spot() -> Non
     behind = drive_to(here, Point(0.0, 1.0), ctx)
     assert ahead.v_mps > 0.3 and behind.v_mps < -0.3  # no half turn first (9 s at w_max)
     assert abs(behind.w_radps) < 1e-9
-    assert drive_to(here, Point(0.0, 1.0), ctx, reverse=False).v_mps == 0.0  # turn first
     side = drive_to(here, Point(1.0, 2.0), ctx)  # 90 degrees: turn first, as before
     assert side.v_mps == 0.0 and side.w_radps > 0.0
     # just past REVERSE_RAD off the heading: backwards, turning the back towards it
@@ -167,12 +166,9 @@ def test_a_robot_standing_still_holds_a_lost_robot_only_for_hold_s() -> None:
     assert still.memory.tracked == ()  # standing still behind a robot it cannot see
 
 
-def test_the_strategy_reverses_only_back_to_the_target_the_mpc_drove_to() -> None:
-    # Reversing at any waypoint made a robot shuttle across the edge between two goals
-    # every tick (exp3: 671 "cycles" in 200 s); after an MPC encounter it saves the turn.
-    import math
-    from dataclasses import replace
-
+def test_a_goal_behind_is_driven_to_backwards_whatever_drove_the_robot_last() -> None:
+    # Reversing only back to the target the MPC had driven to, the seed-41 corridor
+    # misses still turned on the spot for 30-50 s of 180 s (9 s a half turn at w_max).
     from ltlfleet.runtime.strategies.comm_free import CommFreeMemory
 
     prep = _prepared(CORRIDOR)
@@ -181,11 +177,7 @@ def test_the_strategy_reverses_only_back_to_the_target_the_mpc_drove_to() -> Non
     goal = ctx.centres[obs.progress.target]
     away = math.atan2(goal.y_m - obs.pose.y_m, goal.x_m - obs.pose.x_m) + math.pi
     obs = replace(obs, pose=Pose(obs.pose.x_m - 0.3, obs.pose.y_m, away))
-    after_mpc = CommFreeMemory(backing_to=obs.progress.target)
-    assert strategy.decide(ctx, obs, after_mpc).command.v_mps < -0.1
-    assert strategy.decide(ctx, obs, CommFreeMemory()).command.v_mps == 0.0
-    other = CommFreeMemory(backing_to=obs.progress.target + 1)
-    assert strategy.decide(ctx, obs, other).command.v_mps == 0.0
+    assert strategy.decide(ctx, obs, CommFreeMemory()).command.v_mps < -0.1
 
 
 def _met(prep: Prepared, i: int, t: float) -> Standoff:

@@ -110,7 +110,6 @@ class CommFreeMemory:
     tracked: tuple[tuple[SensedDisc, float], ...] = ()
     passing: frozenset[str] = frozenset()
     standoff: Standoff = field(default_factory=Standoff)
-    backing_to: int | None = None  # the target the MPC last drove to (see drive_to)
     deep_in: int | None = None  # the region the robot has gone DEEPER_M into (_deeper)
     aside: bool = False  # the MPC tracked a passing point last tick
 
@@ -172,11 +171,9 @@ class CommFreeStrategy:
         deeper, deep_in = _deeper(ctx, obs, progress, memory.deep_in)
         memory = replace(memory, deep_in=deep_in)
         if not tracked:  # coming back at the edge of the sensing disc is no progress
-            back = memory.backing_to if memory.backing_to == target else None
             mem = replace(memory, active=False, warm=None, last=None, nominal=base.memory,
-                          tracked=(), passing=frozenset(), standoff=standoff, backing_to=back)
-            cmd = _follow(ctx, obs, progress, memory.nominal, base.command,
-                          reverse=back is not None)
+                          tracked=(), passing=frozenset(), standoff=standoff)
+            cmd = _follow(ctx, obs, progress, memory.nominal, base.command)
             safe = self._guard(ctx, obs, cmd)
             if safe.v_mps == 0.0 and cmd.v_mps != 0.0:  # the straight line is barred:
                 safe = self._guard(ctx, obs, base.command)  # via the region's centre
@@ -211,7 +208,7 @@ class CommFreeStrategy:
         activations = memory.activations
         if not memory.active:
             activations += 1
-            names = ", ".join(d.name for d in obs.robots + obs.people)
+            names = ", ".join(d.name for d, _ in tracked)  # sensed now or held
             events.append(Event("mpc_activation", f"#{activations}: sensed {names}"))
         # A lost disc being passed is kept where it was last seen (the MPC predicts it on
         # from there at its last velocity); others are extrapolated for hold_s. A robot
@@ -244,7 +241,7 @@ class CommFreeStrategy:
             events.append(Event("solver_failure", f"{result.status.value}: {result.message}"))
         mem = replace(memory, active=True, warm=result.warm, activations=activations,
                       solves=memory.solves + 1, failures=failures, last=result,
-                      tracked=tracked, passing=passing, backing_to=target, aside=aside)
+                      tracked=tracked, passing=passing, aside=aside)
         command = result.command
         if not (math.isfinite(command.v_mps) and math.isfinite(command.w_radps)):
             command = Command()
@@ -302,7 +299,7 @@ def _still_passing(obs: Observation, memory: CommFreeMemory) -> frozenset[str]:
 
 
 def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed: Any,
-            command: Command, *, reverse: bool = False) -> Command:
+            command: Command) -> Command:
     """The nominal ``command``, unless the straight line to its waypoint cuts through an
     obstacle or blocked region: then towards the :func:`detour_point` (polygon regions).
 
@@ -312,7 +309,10 @@ def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed:
     route region it came from (a diagonal passes the corner of two other cells), the
     nominal waypoint sends it back to a centre it has passed and it turns round on the
     spot, again after every encounter (warehouse_obstacles.yaml: rosie1 spent most of a
-    run turning on a corner and completed no cycle in 120 s). If the guard bars the
+    run turning on a corner and completed no cycle in 120 s). Not on the way back to the
+    region it came from: there it first passes its own region's centre (the nominal
+    waypoint), else, driving both ways (:func:`drive_to`), it would cross their shared
+    edge back and forth every tick (exp3: 671 "cycles" in 200 s). If the guard bars the
     straight line, the caller falls back to the nominal waypoint.
     """
     region = obs.region
@@ -320,31 +320,28 @@ def _follow(ctx: AgentContext, obs: Observation, progress: PlanProgress, passed:
         return command
     was = passed if isinstance(passed, int) else None
     goal, _ = nominal_waypoint(progress, obs.pose, ctx.centres, ctx.nominal, was)
-    on = ctx.ts.move_cost(region, progress.target) < math.inf
-    if on:
+    back = progress.previous == progress.target and region == progress.last
+    if not back and ctx.ts.move_cost(region, progress.target) < math.inf:
         goal = ctx.centres[progress.target]
     via = detour_point(ctx.workspace, obs.pose.point, region, progress.target, goal,
                        footprint_m=ctx.footprint_radius_m, margin_m=DETOUR_MARGIN_M)
-    if via is None and not on:
-        return drive_to(obs.pose, goal, ctx, reverse=reverse)
-    return drive_to(obs.pose, via or goal, ctx, reverse=reverse)
+    return drive_to(obs.pose, via or goal, ctx)
 
 
-def drive_to(pose: Pose, goal: Point, ctx: AgentContext, *, reverse: bool = True) -> Command:
-    """The nominal turn-then-go command towards ``goal``; with ``reverse``, driven
-    backwards (:func:`~ltlfleet.control.nominal.two_way_command`).
+def drive_to(pose: Pose, goal: Point, ctx: AgentContext) -> Command:
+    """The nominal turn-then-go command towards ``goal``, driven backwards when the goal
+    lies behind (:func:`~ltlfleet.control.nominal.two_way_command`).
 
     The unicycle drives both ways (the MPC backs off at full speed); turning on the spot
     at ``w_max`` (0.35 rad/s) costs 9 s for a half turn. In the seed-7 eval misses the
     comm-free robots stood turning for 27-47 s of 180 s, much of it after MPC
-    encounters, which leave the robot facing wherever its back-off left it. The
-    strategy reverses only on the way back to the target the MPC was driving to (and
-    while backing into a refuge), not at every waypoint: at a goal next to the previous
-    one, a robot allowed to reverse anywhere shuttled across their shared edge every
-    tick (exp3: 671 "cycles" in 200 s).
+    encounters, which leave the robot facing wherever its back-off left it; reversing
+    only there (back to the target the MPC drove to), the seed-41 corridor misses still
+    turned on the spot for 30-50 s of 180 s, at every goal that sends them back the way
+    they came. :func:`_follow` keeps the edge between two goals from being crossed back
+    and forth.
     """
-    command = two_way_command if reverse else nominal_command
-    return command(pose, goal, ctx.nominal, ctx.bounds)
+    return two_way_command(pose, goal, ctx.nominal, ctx.bounds)
 
 
 def task_has_traps(ctx: AgentContext) -> bool:

@@ -1,4 +1,4 @@
-"""local-comm: a robot stuck on its plan defers to a holding robot beside its route.
+"""local-comm: a robot stuck on its plan defers to a stuck robot in its way.
 
 Eval scenario corridor-0001 (seed 9, kept verbatim but cut to 80 s): 3 x 8 cells, a
 4-cell corridor, robot1 and robot3 with the same task ``GF R15 && GF R8`` in the 2 x 3
@@ -51,3 +51,48 @@ def test_a_holding_robot_beside_the_route_is_deferred_to_not_waited_on_forever()
     pair = [st for st in res.stats if st.name in ("robot1", "robot3")]
     assert all(st.suffix_cycles >= 2 for st in pair), seen
     assert max(st.stalled_s for st in res.stats) < 25.0, seen
+
+
+# Eval scenario corridor-0016 (seed 43, kept verbatim but cut to 120 s): a 2-cell
+# corridor between two 2 x 3 rooms. From 90 s robot0 (in R8, bound east for R9) and
+# robot2 (in R14, bound west for R13) stood 0.53 m apart, each stopping the other's move
+# by its safety stop, both on their plans: their broadcasts, clipped to the sensing disc,
+# were R8 and R14 alone, so neither was the other's conflict nor, not holding, its
+# blocker; both stood still to the end (stalled 94 s and 90 s at 180 s). Deferring to
+# robot0, robot2 then found no leaf (a wall to the east, robot0 to the south-west):
+# robot0 goes round it (local_comm_jam.stuck_yielders).
+CORRIDOR_0016 = """
+name: corridor-0016
+workspace:
+  grid: {rows: 3, cols: 6, cell_m: 1.0}
+  obstacles: [R3, R4, R15, R16]
+robots:
+- name: robot0
+  start: {x_m: 0.5, y_m: 1.5, theta_rad: 0.101}
+  task: '[]<> R11 && []<> R13'
+- name: robot1
+  start: {x_m: 5.5, y_m: 2.5, theta_rad: 0.927}
+  task: '[]<> R8 && []<> R5'
+- name: robot2
+  start: {x_m: 0.5, y_m: 0.5, theta_rad: 0.366}
+  task: '[]<> R13 && []<> R14'
+- name: robot3
+  start: {x_m: 5.5, y_m: 1.5, theta_rad: 1.709}
+  task: '[]<> R17 && []<> R5'
+people: []
+connectivity: 8
+strategy: local-comm
+seed: 4300145
+duration_s: 120.0
+"""
+
+
+def test_two_robots_on_their_plans_that_stop_each_other_do_not_wait_for_ever() -> None:
+    # the lower-ranked one defers to a robot on its plan that stands still in its way
+    # (local_comm_jam.blockers); the other goes round it when it finds no way out
+    res = run_scenario(parse_scenario_text(CORRIDOR_0016))
+    seen = [(st.name, st.suffix_cycles, round(st.stalled_s, 1)) for st in res.stats]
+    assert res.collisions == 0
+    assert all(st.trap_entries == 0 and st.collisions_at_fault == 0 for st in res.stats), seen
+    # before: robot0 stalled 34.2 s and robot2 29.7 s at 120 s (now 10.6 s and 12.9 s)
+    assert max(st.stalled_s for st in res.stats) < 20.0, seen

@@ -184,10 +184,18 @@ class LocalCommStrategy:
     ) -> Decision[LocalCommMemory]:
         """Held by the safety stop too long: yield to the stuck robots in its way (a
         conflict, or off the route but stopping ``want``: ``local_comm_jam.blockers``).
-        Only robots broadcasting ``hold`` count: one following a local branch is already
-        making way, and deferring to it would just make both back off."""
-        conflicts = jam.blockers(ctx, obs, me, received, want)
+        Only robots broadcasting ``hold``, or standing still on their plan and outranking
+        this one, count: one following a local branch is already making way, and
+        deferring to it would just make both back off. A holding robot that defers to
+        this one and stops ``want`` found no way out (``local_comm_jam.stuck_yielders``):
+        this one goes round it, a yield that keeps its priority."""
+        conflicts = jam.blockers(ctx, obs, me, received, want, mem.last_sent)
         if not conflicts:  # they are making way (or it is a person): keep waiting
+            stuck = jam.stuck_yielders(ctx, obs, me, received, want)
+            if stuck:
+                ev = Event("conflict", f"blocked {ctx.local_comm.block_timeout_s:.0f} s by "
+                           f"{','.join(c.other for c in stuck)}, which cannot make way")
+                return self._yield(ctx, obs, replace(mem, blocked_s=0.0), stuck, (*events, ev))
             return self._finish(ctx, obs, mem, _STOP, [], "plan", None, events)
         mem = replace(mem, blocked_s=0.0)
         who = frozenset(c.other for c in conflicts)

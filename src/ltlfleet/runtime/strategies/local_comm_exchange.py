@@ -37,6 +37,7 @@ __all__ = [
     "PERSON_HORIZON_S",
     "local_trajectory",
     "outranking",
+    "outranks_me",
     "people_in_the_way",
     "person_reach_m",
     "received",
@@ -81,20 +82,27 @@ def received(obs: Observation) -> list[LocalTrajectory]:
     return out
 
 
-def outranking(
+def outranks_me(
     ctx: AgentContext, me: LocalTrajectory, last_sent: LocalTrajectory | None,
-    heard: list[LocalTrajectory],
-) -> list[Conflict]:
-    """Conflicts of ``me`` with neighbours that outrank me (judged on the last exchanged
-    data: priority fields and the region the passage depth is read at)."""
+    msg: LocalTrajectory,
+) -> bool:
+    """Whether the neighbour that sent ``msg`` outranks me, judged on the last exchanged
+    data (priority fields and the region the passage depth is read at)."""
     judge = me if last_sent is None else replace(
         me, potential_m=last_sent.potential_m, yields_to=last_sent.yields_to,
         waited_s=last_sent.waited_s, regions=last_sent.regions,
     )
-    depth = passage_depth(ctx.ts)
+    return outranks(msg, judge, passage_depth(ctx.ts))
+
+
+def outranking(
+    ctx: AgentContext, me: LocalTrajectory, last_sent: LocalTrajectory | None,
+    heard: list[LocalTrajectory],
+) -> list[Conflict]:
+    """Conflicts of ``me`` with neighbours that outrank me (:func:`outranks_me`)."""
     return [
         c for c in detect_conflicts(me, heard, ctx.sensing_radius_m)
-        if outranks(c.message, judge, depth)
+        if outranks_me(ctx, me, last_sent, c.message)
     ]
 
 

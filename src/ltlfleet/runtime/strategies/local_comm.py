@@ -168,13 +168,12 @@ class LocalCommStrategy:
                   *exchange.people_in_the_way(ctx, obs, me)]
         if higher:
             return self._yield(ctx, obs, mem, higher, events)
-        mem = replace(mem, mode="plan", yielding_to=frozenset(), waiting=False, retreat=None)
         goal = mem.via if mem.via is not None else ctx.centres[progress.target]
         want = drive(ctx, obs.pose, goal, progress)
         cmd = guard(ctx, obs, want)
-        blocked = mem.blocked_s + ctx.dt_s if cmd != want else 0.0
-        mem = replace(mem, blocked_s=blocked)
-        if blocked >= ctx.local_comm.block_timeout_s:
+        mem = replace(mem, mode="plan", yielding_to=frozenset(), waiting=False, retreat=None,
+                      blocked_s=mem.blocked_s + ctx.dt_s if cmd != want else 0.0)
+        if mem.blocked_s >= ctx.local_comm.block_timeout_s:
             return self._defer(ctx, obs, mem, me, received, events, want)
         return self._finish(ctx, obs, mem, cmd, path, "plan", plan, events)
 
@@ -182,28 +181,22 @@ class LocalCommStrategy:
         self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory, me: LocalTrajectory,
         received: list[LocalTrajectory], events: tuple[Event, ...], want: Command,
     ) -> Decision[LocalCommMemory]:
-        """Held by the safety stop too long: yield to the stuck robots in its way (a
-        conflict, or off the route but stopping ``want``: ``local_comm_jam.blockers``).
-        Only robots broadcasting ``hold``, or standing still on their plan and outranking
-        this one, count: one following a local branch is already making way, and
-        deferring to it would just make both back off. A holding robot that defers to
-        this one and stops ``want`` found no way out (``local_comm_jam.stuck_yielders``):
-        this one goes round it, a yield that keeps its priority."""
+        """Held by the safety stop too long: defer to the stuck robots in its way, or go
+        round a holding one that defers to it (:mod:`.local_comm_jam`)."""
         conflicts = jam.blockers(ctx, obs, me, received, want, mem.last_sent)
-        if not conflicts:  # they are making way (or it is a person): keep waiting
-            stuck = jam.stuck_yielders(ctx, obs, me, received, want)
-            if stuck:
-                ev = Event("conflict", f"blocked {ctx.local_comm.block_timeout_s:.0f} s by "
-                           f"{','.join(c.other for c in stuck)}, which cannot make way")
-                return self._yield(ctx, obs, replace(mem, blocked_s=0.0), stuck, (*events, ev))
+        stuck = [] if conflicts else jam.stuck_yielders(ctx, obs, me, received, want)
+        if not (conflicts or stuck):  # they are making way (or it is a person): keep waiting
             return self._finish(ctx, obs, mem, _STOP, [], "plan", None, events)
-        mem = replace(mem, blocked_s=0.0)
+        mem, wait_s = replace(mem, blocked_s=0.0), ctx.local_comm.block_timeout_s
+        if stuck:  # it found no way out: go round it, keeping the priority
+            ev = Event("conflict", f"blocked {wait_s:.0f} s by "
+                       f"{','.join(c.other for c in stuck)}, which cannot make way")
+            return self._yield(ctx, obs, mem, stuck, (*events, ev))
         who = frozenset(c.other for c in conflicts)
-        mem = replace(mem, defer_to=who, defer_until_s=obs.time_s + ctx.local_comm.defer_s)
-        ev = Event("conflict", f"blocked {ctx.local_comm.block_timeout_s:.0f} s: defer to "
-                   f"{','.join(sorted(who))}")
-        return self._yield(ctx, obs, replace(mem, yielding_to=mem.yielding_to | who), conflicts,
-                           (*events, ev))
+        mem = replace(mem, defer_to=who, defer_until_s=obs.time_s + ctx.local_comm.defer_s,
+                      yielding_to=mem.yielding_to | who)
+        ev = Event("conflict", f"blocked {wait_s:.0f} s: defer to {','.join(sorted(who))}")
+        return self._yield(ctx, obs, mem, conflicts, (*events, ev))
 
     def _yield(
         self, ctx: AgentContext, obs: Observation, mem: LocalCommMemory,

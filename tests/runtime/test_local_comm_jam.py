@@ -14,6 +14,7 @@ alone stops the stuck robot's move now counts too (``local_comm_jam.blockers``).
 from __future__ import annotations
 
 from ltlfleet.io.scenario import parse_scenario_text
+from ltlfleet.runtime.runner import RunResult
 from ltlfleet.runtime.setup import run_scenario
 
 CORRIDOR_0001 = """
@@ -42,11 +43,18 @@ duration_s: 80.0
 """
 
 
-def test_a_holding_robot_beside_the_route_is_deferred_to_not_waited_on_forever() -> None:
-    res = run_scenario(parse_scenario_text(CORRIDOR_0001))
+def _run_safely(text: str) -> tuple[RunResult, list[tuple[str, int, float]]]:
+    """Run the scenario; assert no collision, at-fault contact or trap entry; return the
+    result and each robot's (name, suffix cycles, longest stall) for the messages."""
+    res = run_scenario(parse_scenario_text(text))
     seen = [(st.name, st.suffix_cycles, round(st.stalled_s, 1)) for st in res.stats]
     assert res.collisions == 0
     assert all(st.trap_entries == 0 and st.collisions_at_fault == 0 for st in res.stats), seen
+    return res, seen
+
+
+def test_a_holding_robot_beside_the_route_is_deferred_to_not_waited_on_forever() -> None:
+    res, seen = _run_safely(CORRIDOR_0001)
     # deadlocked from 51 s: one cycle each and 29-30 s stalled at 80 s (now 2 and 11-14 s)
     pair = [st for st in res.stats if st.name in ("robot1", "robot3")]
     assert all(st.suffix_cycles >= 2 for st in pair), seen
@@ -90,9 +98,6 @@ duration_s: 120.0
 def test_two_robots_on_their_plans_that_stop_each_other_do_not_wait_for_ever() -> None:
     # the lower-ranked one defers to a robot on its plan that stands still in its way
     # (local_comm_jam.blockers); the other goes round it when it finds no way out
-    res = run_scenario(parse_scenario_text(CORRIDOR_0016))
-    seen = [(st.name, st.suffix_cycles, round(st.stalled_s, 1)) for st in res.stats]
-    assert res.collisions == 0
-    assert all(st.trap_entries == 0 and st.collisions_at_fault == 0 for st in res.stats), seen
+    res, seen = _run_safely(CORRIDOR_0016)
     # before: robot0 stalled 34.2 s and robot2 29.7 s at 120 s (now 10.6 s and 12.9 s)
     assert max(st.stalled_s for st in res.stats) < 20.0, seen
